@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(compass_module VERSION 0.1.0 LANGUAGES C ASM)
+
+# Which image this build makes: host (compass-sim, tests), stm32l431 (the product board),
+# mps2-an386 (the same core under QEMU).
+set(COMPASS_BOARD "host" CACHE STRING "host | stm32l431 | mps2-an386")
+option(COMPASS_SANITIZE "Build host code with ASan + UBSan" OFF)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Warnings for everything we write. -Wdouble-promotion: the Cortex-M4F FPU is single
+# precision, so an accidental double in calib/ or firmware/ is a silent slowdown.
+set(COMPASS_WARNINGS -Wall -Wextra -Werror -Wshadow -Wdouble-promotion -Wstrict-prototypes
+    -Wmissing-prototypes -Wno-missing-field-initializers)
+
+# Build id: the git commit, for $PMCL,INFO.
+execute_process(COMMAND git rev-parse --short=10 HEAD
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE COMPASS_BUILD_ID
+    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT COMPASS_BUILD_ID)
+    set(COMPASS_BUILD_ID "unknown")
+endif()
+
+if(COMPASS_BOARD STREQUAL "host")
+    enable_language(CXX)
+    set(CMAKE_CXX_STANDARD 17)
+    set(CMAKE_CXX_STANDARD_REQUIRED ON)
+    if(COMPASS_SANITIZE)
+        add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+        add_link_options(-fsanitize=address,undefined)
+    endif()
+endif()
+
+add_subdirectory(calib)
+add_subdirectory(hal)
+add_subdirectory(firmware)
+
+if(COMPASS_BOARD STREQUAL "host")
+    add_subdirectory(host-sim)
+    enable_testing()
+    add_subdirectory(tests)
+else()
+    add_subdirectory(targets)
+endif()

@@ -1,0 +1,57 @@
+/*
+ * cal_space.h — the SPACE_POINTS / SPACE_ROTATION solve: ellipsoid fit, geometric
+ * refinement, dip-invariant rotation recovery, plausibility checks, quality figures, and
+ * the result in the seed's eq. 8 form (struct onsite_params: A = R·W, c = −A·h).
+ *
+ * Typical session (the firmware owns the state, calib/ owns the math):
+ *     ellipsoid_acc_init(&acc, expected_field_or_0);
+ *     cal_point_buffer_init(&buf);
+ *     per averaged point (SPACE_POINTS): ellipsoid_acc_add(&acc, m); cal_point_buffer_append(...)
+ *     per sample (SPACE_ROTATION):       ellipsoid_acc_add(&acc, m); cal_point_buffer_offer(...)
+ *     cal_space_solve(&acc, buf.mag_ut, buf.acc_g, buf.n, &opt, &result);
+ */
+#ifndef CALIB_CAL_SPACE_H
+#define CALIB_CAL_SPACE_H
+
+#include "calib/cal_quality.h"
+#include "calib/ellipsoid_fit.h"
+#include "calib/onsite_correction.h"
+#include "calib/vec3.h"
+
+struct cal_space_options {
+    float expected_field_ut;   /* > 0: known local field (WMM/user); else unknown */
+    float field_tol_pct;       /* natural radius within expected ± this, default 35 */
+    float max_residual_pct;    /* RMS residual limit in % of M, default 2 */
+    int min_points;            /* accumulated samples needed: 12 SPACE_POINTS (ICD), 10 min */
+    int recover_rotation;      /* 1: run the dip-invariant rotation recovery (default) */
+    int refine_iterations;     /* LM iterations, default 10 */
+};
+
+/* Unknown field range (worldwide 22-65 µT with margin) when no expected field is given. */
+#define CAL_FIELD_MIN_UT 15.0f
+#define CAL_FIELD_MAX_UT 80.0f
+
+struct cal_result {
+    struct onsite_params params;   /* A = R·W, c = −A·h: valid on CAL_OK only */
+    vec3f_t hard_iron_ut;          /* h */
+    mat3f_t soft_w;                /* W (symmetric) */
+    mat3f_t rotation;              /* R (identity when not recovered) */
+    struct cal_quality quality;    /* quality.reason == CAL_OK on success */
+};
+
+/* Defaults as documented in struct cal_space_options, min_points 12. O(1). */
+void cal_space_options_default(struct cal_space_options *opt);
+
+/* Solve a space calibration. acc: every sample folded in; mag_ut/acc_g: the n retained
+ * points (n <= CAL_POINT_BUFFER_MAX = 64) used for refinement, residuals, coverage and rotation.
+ * O(acc solve + refine_iterations · n · 150) flops; stack < 2 KB; no other memory.
+ * Returns out->quality.reason: CAL_OK, or TOO_FEW_POINTS (acc->count < min_points or
+ * n < 10), COPLANAR, POOR_COVERAGE (null space not unique), NOT_ELLIPSOID,
+ * SOFT_IRON_IMPLAUSIBLE, FIELD_IMPLAUSIBLE, RESIDUAL_TOO_LARGE, INVALID_INPUT (bad
+ * option or non-finite point), NUMERICAL. On failure out->params is identity and the
+ * quality fields computed so far are kept (for the report). */
+enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *mag_ut,
+                                const vec3f_t *acc_g, int n, const struct cal_space_options *opt,
+                                struct cal_result *out);
+
+#endif /* CALIB_CAL_SPACE_H */

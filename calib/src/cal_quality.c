@@ -1,0 +1,68 @@
+#include "calib/cal_quality.h"
+
+#include <math.h>
+
+#define RAD_TO_DEG 57.29577951308232f
+
+static const char *const reason_names[CAL_REASON_COUNT] = {
+    "OK", "TOO_FEW_POINTS", "COPLANAR", "NOT_ELLIPSOID", "FIELD_IMPLAUSIBLE",
+    "RESIDUAL_TOO_LARGE", "SOFT_IRON_IMPLAUSIBLE", "NUMERICAL", "POOR_COVERAGE",
+    "NOT_LEVEL", "INVALID_INPUT",
+};
+
+static const char *const reason_advice[CAL_REASON_COUNT] = {
+    "calibration usable",
+    "collect more points",
+    "tilt and turn the carrier through more attitudes",
+    "data do not describe a distorted sphere: check for moving iron or currents",
+    "field strength off: check location, nearby iron, expected field setting",
+    "readings scatter too much: hold still, keep away from moving iron",
+    "distortion too strong: move the compass away from iron",
+    "numerical failure: repeat the calibration",
+    "turn the full circle / cover more directions",
+    "keep the carrier level during a plane calibration",
+    "invalid sample or argument",
+};
+
+const char *cal_reason_name(enum cal_reason reason)
+{
+    if ((int)reason < 0 || reason >= CAL_REASON_COUNT) {
+        return "UNKNOWN";
+    }
+    return reason_names[reason];
+}
+
+const char *cal_reason_advice(enum cal_reason reason)
+{
+    if ((int)reason < 0 || reason >= CAL_REASON_COUNT) {
+        return "unknown reason";
+    }
+    return reason_advice[reason];
+}
+
+void cal_quality_reset(struct cal_quality *q)
+{
+    q->reason = CAL_FAIL_NUMERICAL;
+    q->points_used = 0;
+    q->points_refined = 0;
+    q->field_ut = NAN;
+    q->residual_rms_ut = NAN;
+    q->residual_pct = NAN;
+    q->coverage_pct = NAN;
+    q->spread_ratio = NAN;
+    q->dip_deg = NAN;
+    q->rotation_observed = 0;
+    q->heading_error_deg = NAN;
+    q->level_only = 0;
+}
+
+float cal_predicted_heading_error_deg(float residual_rms_ut, int points_used, int n_params,
+                                      float horiz_field_ut)
+{
+    if (!(residual_rms_ut >= 0.0f) || points_used <= 0 || n_params <= 0 ||
+        !(horiz_field_ut > 0.0f)) {
+        return NAN;
+    }
+    float ratio = (float)n_params / (float)points_used;
+    return RAD_TO_DEG * residual_rms_ut / horiz_field_ut * sqrtf(ratio);
+}

@@ -1,0 +1,75 @@
+#include "calib/factory_correction.h"
+
+#include <math.h>
+
+void factory_params_nominal(struct factory_params *p)
+{
+    const struct factory_axis_params nominal = {
+        .gain = {1.0f, 1.0f, 1.0f}, .offset = {0.0f, 0.0f, 0.0f}, .nonorth_rad = {0.0f, 0.0f, 0.0f}};
+    p->mag = nominal;
+    p->acc = nominal;
+    p->mag_to_acc = mat3f_identity();
+}
+
+mat3f_t factory_nonorth_matrix(vec3f_t t)
+{
+    float ca = cosf(t.x), sa = sinf(t.x);
+    float cb = cosf(t.y), sb = sinf(t.y);
+    float cc = cosf(t.z), sc = sinf(t.z);
+    mat3f_t m = {{{ca * cc, 0.0f, 0.0f}, {ca * sc, cb, 0.0f}, {sa, sb, 1.0f}}};
+    return m;
+}
+
+vec3f_t factory_apply_axis(const struct factory_axis_params *p, vec3f_t raw)
+{
+    vec3f_t scaled = vec3f(p->gain.x * raw.x + p->offset.x, p->gain.y * raw.y + p->offset.y,
+                           p->gain.z * raw.z + p->offset.z);
+    mat3f_t t = factory_nonorth_matrix(p->nonorth_rad);
+    return mat3f_mul_vec(&t, scaled);
+}
+
+vec3f_t factory_apply_mag(const struct factory_params *p, vec3f_t raw_ut)
+{
+    vec3f_t m = factory_apply_axis(&p->mag, raw_ut);
+    return mat3f_mul_vec(&p->mag_to_acc, m);
+}
+
+vec3f_t factory_apply_acc(const struct factory_params *p, vec3f_t raw_g)
+{
+    return factory_apply_axis(&p->acc, raw_g);
+}
+
+static int axis_params_valid(const struct factory_axis_params *a, float max_offset)
+{
+    const float max_angle_rad = 10.0f * 3.14159265f / 180.0f;
+    const float g[3] = {a->gain.x, a->gain.y, a->gain.z};
+    const float o[3] = {a->offset.x, a->offset.y, a->offset.z};
+    const float t[3] = {a->nonorth_rad.x, a->nonorth_rad.y, a->nonorth_rad.z};
+    for (int i = 0; i < 3; i++) {
+        /* Written as !(in range) so that NaN fails too. */
+        if (!(g[i] >= 0.5f && g[i] <= 2.0f) || !(fabsf(o[i]) < max_offset) ||
+            !(fabsf(t[i]) < max_angle_rad)) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+int factory_params_valid(const struct factory_params *p)
+{
+    if (!axis_params_valid(&p->mag, 200.0f) || !axis_params_valid(&p->acc, 0.5f)) {
+        return 0;
+    }
+    /* The alignment must be a rotation: R Rᵀ = I within float tolerance, det +1. */
+    mat3f_t rt = mat3f_transpose(&p->mag_to_acc);
+    mat3f_t prod = mat3f_mul(&p->mag_to_acc, &rt);
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            float want = (i == j) ? 1.0f : 0.0f;
+            if (!(fabsf(prod.m[i][j] - want) < 1e-3f)) {
+                return 0;
+            }
+        }
+    }
+    return mat3f_det(&p->mag_to_acc) > 0.0f;
+}

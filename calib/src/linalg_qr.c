@@ -1,0 +1,28 @@
+/* Incremental Givens QR: the on-line accumulator behind the ellipsoid and ellipse fits. */
+#include "calib/linalg.h"
+
+#include <math.h>
+
+void linalg_qr_add_row(float *r_packed, int n, float *row)
+{
+    for (int i = 0; i < n; i++) {
+        float x = row[i];
+        if (x == 0.0f) {
+            continue;
+        }
+        float *ri = &r_packed[linalg_tri_index(n, i, i)];
+        float d = ri[0];
+        /* hypotf avoids overflow/underflow of d*d + x*x for extreme rows. */
+        float rho = hypotf(d, x);
+        float c = d / rho;
+        float s = x / rho;
+        ri[0] = rho;
+        row[i] = 0.0f;
+        for (int j = i + 1; j < n; j++) {
+            float rij = ri[j - i];
+            float xj = row[j];
+            ri[j - i] = c * rij + s * xj;
+            row[j] = c * xj - s * rij;
+        }
+    }
+}

@@ -1,0 +1,62 @@
+/* One-sided Jacobi SVD: accurate smallest singular vector of a small R factor. */
+#include "calib/linalg.h"
+
+#include <math.h>
+
+#define SVD_MAX_SWEEPS 30
+/* Columns count as orthogonal when |a_i.a_j| <= tol·|a_i||a_j|; a few float epsilons. */
+#define SVD_ORTH_TOL 4e-7f
+
+int linalg_svd_jacobi(float *a, float *v, float *sigma, int n)
+{
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++) {
+            v[i * n + j] = (i == j) ? 1.0f : 0.0f;
+        }
+    }
+    int sweep;
+    for (sweep = 1; sweep <= SVD_MAX_SWEEPS; sweep++) {
+        int rotated = 0;
+        for (int p = 0; p < n - 1; p++) {
+            for (int q = p + 1; q < n; q++) {
+                float alpha = 0.0f, beta = 0.0f, gamma = 0.0f;
+                for (int k = 0; k < n; k++) {
+                    float ap = a[k * n + p], aq = a[k * n + q];
+                    alpha += ap * ap;
+                    beta += aq * aq;
+                    gamma += ap * aq;
+                }
+                if (!isfinite(alpha) || !isfinite(beta) || !isfinite(gamma)) {
+                    return -1;
+                }
+                if (!(fabsf(gamma) > SVD_ORTH_TOL * sqrtf(alpha * beta))) {
+                    continue;
+                }
+                rotated = 1;
+                float zeta = (beta - alpha) / (2.0f * gamma);
+                float t = copysignf(1.0f, zeta) / (fabsf(zeta) + sqrtf(1.0f + zeta * zeta));
+                float c = 1.0f / sqrtf(1.0f + t * t);
+                float s = c * t;
+                for (int k = 0; k < n; k++) {
+                    float ap = a[k * n + p], aq = a[k * n + q];
+                    a[k * n + p] = c * ap - s * aq;
+                    a[k * n + q] = s * ap + c * aq;
+                    float vp = v[k * n + p], vq = v[k * n + q];
+                    v[k * n + p] = c * vp - s * vq;
+                    v[k * n + q] = s * vp + c * vq;
+                }
+            }
+        }
+        if (!rotated) {
+            break;
+        }
+    }
+    for (int j = 0; j < n; j++) {
+        float s2 = 0.0f;
+        for (int k = 0; k < n; k++) {
+            s2 += a[k * n + j] * a[k * n + j];
+        }
+        sigma[j] = sqrtf(s2);
+    }
+    return (sweep > SVD_MAX_SWEEPS) ? -1 : sweep;
+}

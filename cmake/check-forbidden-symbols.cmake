@@ -1,0 +1,22 @@
+# check-forbidden-symbols.cmake — cmake -P script: fail when the image ELF defines any of
+# the symbols in FORBID (a ;-list). Called by compass_arm_image() after every link.
+if(NOT NM OR NOT ELF)
+    message(FATAL_ERROR "usage: cmake -DNM=<nm> -DELF=<file> -DFORBID=<a;b> -P ...")
+endif()
+execute_process(COMMAND ${NM} --defined-only ${ELF} OUTPUT_VARIABLE syms RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${NM} failed on ${ELF}")
+endif()
+set(found "")
+foreach(sym IN LISTS FORBID)
+    if(syms MATCHES "[ \t][A-Za-z][ \t]${sym}\n")
+        list(APPEND found ${sym})
+    endif()
+endforeach()
+if(found)
+    file(REMOVE ${ELF})
+    message(FATAL_ERROR "${ELF}: forbidden symbols linked: ${found} (see the .map file for "
+        "who pulled them in)")
+endif()
+list(LENGTH FORBID n_forbidden)
+message(STATUS "${ELF}: none of the ${n_forbidden} forbidden symbols is linked")

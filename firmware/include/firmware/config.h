@@ -1,0 +1,66 @@
+/*
+ * config.h — the user configuration (ICD §4, §5): what is sent, how fast, mounting,
+ * declination, disturbance limits. Stored with SAVE in PARAM_AREA_CONFIG.
+ */
+#ifndef FIRMWARE_CONFIG_H
+#define FIRMWARE_CONFIG_H
+
+#include <stdint.h>
+
+enum output_sentence {
+    OUT_HDG = 1u << 0,
+    OUT_HDT = 1u << 1,
+    OUT_HDM = 1u << 2,
+    OUT_XDR = 1u << 3,
+    OUT_HPR = 1u << 4, /* PTNTHPR */
+    OUT_RAW = 1u << 5, /* PMCL,RAW */
+    OUT_ALL_MASK = (1u << 6) - 1u,
+};
+
+enum decl_mode { DECL_OFF = 0, DECL_MANUAL = 1, DECL_AUTO = 2 };
+
+struct decl_config {
+    uint8_t mode;          /* enum decl_mode */
+    uint8_t month, day;    /* AUTO: the date given */
+    uint8_t zone;          /* AUTO: WMM zone at the place (0 normal, 1 caution, 2 blackout) */
+    int16_t year;
+    int16_t reserved;
+    float decl_deg;        /* east positive; valid for MANUAL and AUTO */
+    float lat_deg, lon_deg, alt_m;   /* AUTO inputs */
+    float field_ut, dip_deg;         /* AUTO: WMM total field and inclination */
+};
+
+struct config {
+    uint16_t rate_hz;       /* 1..50 */
+    uint16_t output_mask;   /* enum output_sentence */
+    uint32_t baud;          /* 4800..115200 */
+    uint8_t mount_index;    /* 0..23, calib/mounting.h */
+    uint8_t can_address;    /* preferred NMEA 2000 source address */
+    uint16_t can_mfr_code;  /* 11-bit manufacturer code */
+    float disturb_field_pct; /* M flag when |field| departs from the reference by more */
+    float disturb_dip_deg;   /* ... or the dip by more than this */
+    struct decl_config decl;
+};
+
+#define CONFIG_RECORD_KIND 0x0C01u
+#define CONFIG_RECORD_VERSION 1u
+
+void config_defaults(struct config *c);
+/* Every field in range (a loaded record is external input). */
+int config_valid(const struct config *c);
+/* Worst-case bytes per second the enabled sentences need at rate_hz. */
+uint32_t config_output_bytes_per_s(uint16_t output_mask, uint16_t rate_hz);
+/* The sentences fit: at most 90 % of the 8N1 line capacity (baud/10 bytes/s), leaving room
+ * for command replies. */
+int config_fits_baud(uint16_t output_mask, uint16_t rate_hz, uint32_t baud);
+int config_baud_supported(uint32_t baud);
+
+/* Worst-case lengths ($ to LF) of each sentence, asserted by tests/firmware. */
+#define SENTENCE_MAX_HDG 29u
+#define SENTENCE_MAX_HDT 19u
+#define SENTENCE_MAX_HDM 19u
+#define SENTENCE_MAX_XDR 44u
+#define SENTENCE_MAX_HPR 43u
+#define SENTENCE_MAX_RAW 80u
+
+#endif /* FIRMWARE_CONFIG_H */

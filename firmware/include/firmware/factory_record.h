@@ -1,0 +1,26 @@
+/*
+ * factory_record.h — factory sensor parameters as stored in the protected PARAM_AREA_FACTORY,
+ * plus the unlock code (ICD §8).
+ */
+#ifndef FIRMWARE_FACTORY_RECORD_H
+#define FIRMWARE_FACTORY_RECORD_H
+
+#include <stdint.h>
+
+#include "calib/factory_correction.h"
+
+#define FACTORY_CODE_MAX 16
+
+struct factory_record {
+    struct factory_params params;
+    char unlock_code[FACTORY_CODE_MAX]; /* NUL-terminated, printable, 1..15 characters */
+};
+
+#define FACTORY_RECORD_KIND 0x0C03u
+#define FACTORY_RECORD_VERSION 1u
+#define FACTORY_DEFAULT_CODE "MCL601"
+
+void factory_record_nominal(struct factory_record *r);
+int factory_record_valid(const struct factory_record *r);
+
+#endif

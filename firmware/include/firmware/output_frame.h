@@ -1,0 +1,60 @@
+/*
+ * output_frame.h — one output interval's averaged result, and its accumulator.
+ *
+ * Every sample between two outputs is accumulated (none dropped): heading and roll by
+ * circular mean (sum of unit vectors, so 359° and 1° average to 0°, not 180°), pitch,
+ * field and raw values by arithmetic mean. Memory: a fixed struct; O(1) per sample.
+ */
+#ifndef FIRMWARE_OUTPUT_FRAME_H
+#define FIRMWARE_OUTPUT_FRAME_H
+
+#include <stdint.h>
+
+#include "calib/vec3.h"
+
+/* Status letters of PTNTHPR (ICD §4). */
+#define STATUS_NORMAL 'N'
+#define STATUS_DISTURBED 'M'
+#define STATUS_OVER_RANGE 'O'
+#define STATUS_CALIBRATING 'C'
+
+struct output_frame {
+    float heading_mag_deg;  /* calibrated magnetic heading, [0, 360) */
+    float pitch_deg, roll_deg;
+    int heading_valid;      /* 0: heading undefined in this interval (empty fields) */
+    char heading_status, pitch_status, roll_status;
+    vec3f_t raw_mag_ut, raw_acc_g; /* mean raw sensor-frame readings */
+    float temp_c;
+    int decl_known;
+    float decl_deg;         /* east positive */
+};
+
+struct output_accum {
+    uint32_t count;          /* samples with a valid attitude */
+    uint32_t heading_count;  /* of which with a defined heading */
+    uint32_t raw_count;
+    float sum_hs, sum_hc;    /* Σ sin/cos heading */
+    float sum_rs, sum_rc;    /* Σ sin/cos roll */
+    float sum_pitch;
+    vec3f_t sum_raw_mag, sum_raw_acc;
+    float sum_temp;
+    uint32_t flags_or;       /* OR of the per-sample status bits below */
+};
+
+enum sample_status_bits {
+    SAMPLE_SATURATED = 1u << 0,
+    SAMPLE_NEAR_VERTICAL = 1u << 1,
+    SAMPLE_DISTURBED = 1u << 2,
+    SAMPLE_INVALID = 1u << 3,
+};
+
+void output_accum_reset(struct output_accum *a);
+/* Add one processed sample. heading_deg ignored when !heading_valid. */
+void output_accum_add_attitude(struct output_accum *a, float heading_deg, int heading_valid,
+                               float pitch_deg, float roll_deg);
+void output_accum_add_raw(struct output_accum *a, vec3f_t mag_ut, vec3f_t acc_g, float temp_c);
+/* Mean of what was accumulated into f (angles, raw, temperature). Returns 0 when no
+ * attitude was accumulated. Status letters are left for the caller. */
+int output_accum_mean(const struct output_accum *a, struct output_frame *f);
+
+#endif /* FIRMWARE_OUTPUT_FRAME_H */

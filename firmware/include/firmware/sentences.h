@@ -1,0 +1,26 @@
+/*
+ * sentences.h — the output sentences of ICD §4, each formatted into a caller buffer.
+ * Angles are printed with two decimals, rounded first and then wrapped, so 359.996° is sent
+ * as 0.00 (never 360.00) and roll −179.996° as 180.00.
+ */
+#ifndef FIRMWARE_SENTENCES_H
+#define FIRMWARE_SENTENCES_H
+
+#include <stddef.h>
+
+#include "firmware/output_frame.h"
+
+/* Each returns the sentence length (with CR LF), or 0 when it is not sent (e.g. HDT while
+ * no declination is known) or did not fit. buf needs NMEA_MAX_SENTENCE + 1 bytes. */
+size_t sentence_hdg(const struct output_frame *f, char *buf, size_t cap);
+size_t sentence_hdt(const struct output_frame *f, char *buf, size_t cap);
+size_t sentence_hdm(const struct output_frame *f, char *buf, size_t cap);
+size_t sentence_xdr(const struct output_frame *f, char *buf, size_t cap);
+size_t sentence_hpr(const struct output_frame *f, char *buf, size_t cap);
+size_t sentence_raw(const struct output_frame *f, char *buf, size_t cap);
+
+/* Round to 0.01 and wrap into [0, 360) / (−180, 180]. */
+float sentence_round_heading(float deg);
+float sentence_round_roll(float deg);
+
+#endif /* FIRMWARE_SENTENCES_H */

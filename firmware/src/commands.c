@@ -1,0 +1,325 @@
+#include "firmware/commands.h"
+
+#include <string.h>
+
+#include "calib/mounting.h"
+#include "firmware/app_internal.h"
+#include "firmware/command_args.h"
+#include "firmware/nmea.h"
+#include "firmware/reply.h"
+
+/* ---- output sentence names (SET,OUTPUT / GET,OUTPUT) ---- */
+
+static const struct {
+    const char *name;
+    uint16_t bit;
+} sentence_names[] = {{"HDG", OUT_HDG}, {"HDT", OUT_HDT}, {"HDM", OUT_HDM},
+                      {"XDR", OUT_XDR}, {"HPR", OUT_HPR}, {"RAW", OUT_RAW}};
+#define SENTENCE_NAME_COUNT (sizeof sentence_names / sizeof sentence_names[0])
+
+static void reply_output_list(struct reply *r, uint16_t mask)
+{
+    if (mask == 0) {
+        reply_field(r, "NONE");
+    }
+    for (unsigned i = 0; i < SENTENCE_NAME_COUNT; i++) {
+        if (mask & sentence_names[i].bit) {
+            reply_field(r, sentence_names[i].name);
+        }
+    }
+}
+
+static const char *const axis_names[6] = {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
+
+static int parse_axis(const struct args *a, int i, enum mount_axis *out)
+{
+    for (int c = 0; c < 6; c++) {
+        if (arg_is(a, i, axis_names[c])) {
+            *out = (enum mount_axis)c;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* ---- GET ---- */
+
+static void reply_value(struct app *app, const char *name)
+{
+    const struct config *c = &app->cfg;
+    struct reply r;
+    reply_begin(&r, "ACK");
+    reply_field(&r, "GET");
+    reply_field(&r, name);
+    if (strcmp(name, "RATE") == 0) {
+        reply_field_uint(&r, c->rate_hz);
+    } else if (strcmp(name, "OUTPUT") == 0) {
+        reply_output_list(&r, c->output_mask);
+    } else if (strcmp(name, "MOUNT") == 0) {
+        enum mount_axis sx, sy;
+        mounting_axes(c->mount_index, &sx, &sy);
+        reply_field(&r, axis_names[sx]);
+        reply_field(&r, axis_names[sy]);
+        reply_field_uint(&r, c->mount_index);
+    } else if (strcmp(name, "BAUD") == 0) {
+        reply_field_uint(&r, c->baud);
+    } else if (strcmp(name, "DISTURB") == 0) {
+        reply_field_fixed(&r, c->disturb_field_pct, 1);
+        reply_field_fixed(&r, c->disturb_dip_deg, 1);
+    } else if (strcmp(name, "DECL") == 0) {
+        static const char *const modes[] = {"OFF", "MANUAL", "AUTO"};
+        reply_field(&r, modes[c->decl.mode]);
+        if (c->decl.mode != DECL_OFF) {
+            reply_field_fixed(&r, c->decl.decl_deg, 2);
+        }
+        if (c->decl.mode == DECL_AUTO) {
+            static const char *const zones[] = {"NORMAL", "CAUTION", "BLACKOUT"};
+            reply_field_fixed(&r, c->decl.dip_deg, 2);
+            reply_field_fixed(&r, c->decl.field_ut * 1000.0f, 0);
+            reply_field(&r, zones[c->decl.zone]);
+        }
+    } else if (strcmp(name, "CAL") == 0) {
+        static const char *const modes[] = {"NONE", "PLANE_CIRCLE", "PLANE_POINTS", "SPACE_POINTS",
+                                            "SPACE_ROTATION"};
+        reply_field(&r, modes[app->onsite.mode]);
+        reply_field_uint(&r, app->onsite.points);
+        reply_field_fixed(&r, app->onsite.predicted_error_deg, 2);
+    } else {
+        reply_error(app, ERR_BAD_ARG, "UNKNOWN_NAME");
+        return;
+    }
+    reply_send(app, &r);
+}
+
+static void cmd_get(struct app *app, struct args *a)
+{
+    static const char *const names[] = {"RATE", "OUTPUT", "MOUNT", "BAUD", "DISTURB", "DECL", "CAL"};
+    if (argc_left(a) != 1) {
+        reply_error(app, ERR_BAD_ARG, "GET_NEEDS_ONE_NAME");
+        return;
+    }
+    for (unsigned i = 0; i < sizeof names / sizeof names[0]; i++) {
+        if (arg_is(a, 0, names[i])) {
+            reply_value(app, names[i]);
+            return;
+        }
+    }
+    reply_error(app, ERR_BAD_ARG, "UNKNOWN_NAME");
+}
+
+/* ---- SET ---- */
+
+static void set_rate(struct app *app, struct args *a)
+{
+    int32_t hz;
+    if (argc_left(a) != 1 || !arg_int(a, 0, &hz) || hz < 1 || hz > 50) {
+        reply_error(app, ERR_BAD_ARG, "RATE_1_TO_50_HZ");
+        return;
+    }
+    if (!config_fits_baud(app->cfg.output_mask, (uint16_t)hz, app->cfg.baud)) {
+        reply_error(app, ERR_BANDWIDTH, "SENTENCES_EXCEED_BAUD");
+        return;
+    }
+    app->cfg.rate_hz = (uint16_t)hz;
+    app_restart_schedule(app);
+    ack_echo(app, a);
+}
+
+static void set_output(struct app *app, struct args *a)
+{
+    uint16_t mask = 0;
+    int n = argc_left(a);
+    if (n < 1) {
+        reply_error(app, ERR_BAD_ARG, "OUTPUT_NEEDS_LIST");
+        return;
+    }
+    if (n == 1 && arg_is(a, 0, "NONE")) {
+        mask = 0;
+    } else {
+        for (int i = 0; i < n; i++) {
+            unsigned k = 0;
+            while (k < SENTENCE_NAME_COUNT && !arg_is(a, i, sentence_names[k].name)) {
+                k++;
+            }
+            if (k == SENTENCE_NAME_COUNT) {
+                reply_error(app, ERR_BAD_ARG, "UNKNOWN_SENTENCE");
+                return;
+            }
+            mask |= sentence_names[k].bit;
+        }
+    }
+    if (!config_fits_baud(mask, app->cfg.rate_hz, app->cfg.baud)) {
+        reply_error(app, ERR_BANDWIDTH, "SENTENCES_EXCEED_BAUD");
+        return;
+    }
+    app->cfg.output_mask = mask;
+    ack_echo(app, a);
+}
+
+static void set_mount(struct app *app, struct args *a)
+{
+    int index = -1;
+    int32_t v;
+    enum mount_axis sx, sy;
+    if (argc_left(a) == 1 && arg_int(a, 0, &v) && v >= 0 && v < MOUNTING_COUNT) {
+        index = (int)v;
+    } else if (argc_left(a) == 2 && parse_axis(a, 0, &sx) && parse_axis(a, 1, &sy)) {
+        index = mounting_index(sx, sy);
+        if (index < 0) {
+            reply_error(app, ERR_BAD_ARG, "AXES_NOT_PERPENDICULAR");
+            return;
+        }
+    } else {
+        reply_error(app, ERR_BAD_ARG, "MOUNT_SX_SY_OR_INDEX");
+        return;
+    }
+    app->cfg.mount_index = (uint8_t)index;
+    app_config_changed(app);
+    ack_echo(app, a);
+}
+
+static void set_baud(struct app *app, struct args *a)
+{
+    int32_t baud;
+    if (argc_left(a) != 1 || !arg_int(a, 0, &baud) || baud <= 0 || !config_baud_supported((uint32_t)baud)) {
+        reply_error(app, ERR_BAD_ARG, "BAUD_4800_TO_115200");
+        return;
+    }
+    if (!config_fits_baud(app->cfg.output_mask, app->cfg.rate_hz, (uint32_t)baud)) {
+        reply_error(app, ERR_BANDWIDTH, "SENTENCES_EXCEED_BAUD");
+        return;
+    }
+    /* Acknowledge at the old speed, then switch. */
+    ack_echo(app, a);
+    app->cfg.baud = (uint32_t)baud;
+    app_config_changed(app);
+}
+
+static void set_disturb(struct app *app, struct args *a)
+{
+    float pct, dip;
+    if (argc_left(a) != 2 || !arg_float(a, 0, &pct) || !arg_float(a, 1, &dip) || !(pct >= 0.1f && pct <= 100.0f) ||
+        !(dip >= 0.1f && dip <= 90.0f)) {
+        reply_error(app, ERR_BAD_ARG, "DISTURB_PCT_0.1_100_DIP_0.1_90");
+        return;
+    }
+    app->cfg.disturb_field_pct = pct;
+    app->cfg.disturb_dip_deg = dip;
+    ack_echo(app, a);
+}
+
+static void set_decl(struct app *app, struct args *a)
+{
+    float deg;
+    if (argc_left(a) == 1 && arg_is(a, 0, "OFF")) {
+        app->cfg.decl.mode = DECL_OFF;
+        app->cfg.decl.decl_deg = 0.0f;
+        ack_echo(app, a);
+    } else if (argc_left(a) >= 1 && arg_is(a, 0, "AUTO")) {
+        a->base++;
+        commands_set_decl_auto(app, a);
+    } else if (argc_left(a) == 1 && arg_float(a, 0, &deg) && deg >= -180.0f && deg <= 180.0f) {
+        app->cfg.decl = (struct decl_config){0};
+        app->cfg.decl.mode = DECL_MANUAL;
+        app->cfg.decl.decl_deg = deg;
+        ack_echo(app, a);
+    } else {
+        reply_error(app, ERR_BAD_ARG, "DECL_DEG_OR_AUTO_OR_OFF");
+    }
+}
+
+static void cmd_set(struct app *app, struct args *a)
+{
+    static const struct {
+        const char *name;
+        void (*fn)(struct app *, struct args *);
+    } table[] = {{"RATE", set_rate}, {"OUTPUT", set_output}, {"MOUNT", set_mount},
+                 {"BAUD", set_baud}, {"DISTURB", set_disturb}, {"DECL", set_decl}};
+    for (unsigned i = 0; i < sizeof table / sizeof table[0]; i++) {
+        if (arg_is(a, 0, table[i].name)) {
+            a->base++;
+            table[i].fn(app, a);
+            return;
+        }
+    }
+    reply_error(app, ERR_BAD_ARG, "UNKNOWN_SETTING");
+}
+
+/* ---- SAVE, INFO ---- */
+
+static void cmd_save(struct app *app, struct args *a)
+{
+    if (argc_left(a) != 0) {
+        reply_error(app, ERR_BAD_ARG, "SAVE_TAKES_NO_ARGUMENTS");
+        return;
+    }
+    if (param_store_save(app->hal, PARAM_AREA_CONFIG, CONFIG_RECORD_KIND, CONFIG_RECORD_VERSION,
+                         &app->cfg, sizeof app->cfg) != HAL_OK) {
+        reply_error(app, ERR_STORE, "CONFIG_WRITE_FAILED");
+        return;
+    }
+    app->cfg_status = PARAM_LOADED;
+    struct reply r;
+    reply_begin(&r, "ACK");
+    reply_field(&r, "SAVE");
+    reply_send(app, &r);
+}
+
+static void cmd_info(struct app *app, struct args *a)
+{
+    static const char *const modes[] = {"NONE", "PLANE_CIRCLE", "PLANE_POINTS", "SPACE_POINTS",
+                                        "SPACE_ROTATION"};
+    if (argc_left(a) != 0) {
+        reply_error(app, ERR_BAD_ARG, "INFO_TAKES_NO_ARGUMENTS");
+        return;
+    }
+    struct reply r;
+    reply_begin(&r, "INFO");
+    reply_field(&r, "MCL601-FW");
+    reply_field(&r, COMPASS_VERSION);
+    reply_field(&r, COMPASS_BUILD_ID);
+    reply_field(&r, "CAL");
+    reply_field(&r, modes[app->onsite.mode]);
+    reply_field_uint(&r, app->onsite.points);
+    reply_field_fixed(&r, app->onsite.predicted_error_deg, 2);
+    reply_field(&r, "FAC");
+    reply_field(&r, app->factory_status == PARAM_LOADED ? "STORED" : "NOMINAL");
+    reply_send(app, &r);
+}
+
+/* ---- dispatch ---- */
+
+void commands_handle_line(struct app *app, const char *line)
+{
+    struct nmea_fields f;
+    switch (nmea_split(line, strlen(line), &f)) {
+    case NMEA_PARSE_OK:
+        break;
+    case NMEA_PARSE_NOT_SENTENCE:
+        reply_error(app, ERR_NOT_SENTENCE, "NOT_A_SENTENCE");
+        return;
+    case NMEA_PARSE_BAD_CHECKSUM:
+        reply_error(app, ERR_CHECKSUM, "BAD_CHECKSUM");
+        return;
+    case NMEA_PARSE_TOO_MANY_FIELDS:
+        reply_error(app, ERR_BAD_ARG, "TOO_MANY_FIELDS");
+        return;
+    }
+    if (!nmea_field_is(&f, 0, "PMCL")) {
+        reply_error(app, ERR_UNKNOWN, "NOT_A_PMCL_COMMAND");
+        return;
+    }
+    static const struct {
+        const char *word;
+        void (*fn)(struct app *, struct args *);
+    } table[] = {{"SET", cmd_set}, {"GET", cmd_get}, {"SAVE", cmd_save}, {"INFO", cmd_info},
+                 {"CAL", commands_cal}, {"FACTORY", commands_factory}};
+    struct args a = {&f, 2};
+    for (unsigned i = 0; i < sizeof table / sizeof table[0]; i++) {
+        if (nmea_field_is(&f, 1, table[i].word)) {
+            table[i].fn(app, &a);
+            return;
+        }
+    }
+    reply_error(app, ERR_UNKNOWN, "UNKNOWN_COMMAND");
+}

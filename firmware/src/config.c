@@ -1,0 +1,75 @@
+#include "firmware/config.h"
+
+#include <math.h>
+
+#include "calib/mounting.h"
+
+void config_defaults(struct config *c)
+{
+    *c = (struct config){0};
+    c->rate_hz = 10;
+    c->output_mask = OUT_HDG | OUT_HDT | OUT_XDR | OUT_HPR;
+    c->baud = 19200;
+    c->mount_index = 0;
+    c->can_address = 0x23;
+    c->can_mfr_code = 2046;
+    c->disturb_field_pct = 5.0f;
+    c->disturb_dip_deg = 3.0f;
+    c->decl.mode = DECL_OFF;
+}
+
+int config_baud_supported(uint32_t baud)
+{
+    static const uint32_t rates[] = {4800, 9600, 19200, 38400, 57600, 115200};
+    for (unsigned i = 0; i < sizeof rates / sizeof rates[0]; i++) {
+        if (rates[i] == baud) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+uint32_t config_output_bytes_per_s(uint16_t output_mask, uint16_t rate_hz)
+{
+    static const struct {
+        uint16_t bit;
+        uint16_t len;
+    } table[] = {{OUT_HDG, SENTENCE_MAX_HDG}, {OUT_HDT, SENTENCE_MAX_HDT},
+                 {OUT_HDM, SENTENCE_MAX_HDM}, {OUT_XDR, SENTENCE_MAX_XDR},
+                 {OUT_HPR, SENTENCE_MAX_HPR}, {OUT_RAW, SENTENCE_MAX_RAW}};
+    uint32_t per_output = 0;
+    for (unsigned i = 0; i < sizeof table / sizeof table[0]; i++) {
+        if (output_mask & table[i].bit) {
+            per_output += table[i].len;
+        }
+    }
+    return per_output * rate_hz;
+}
+
+int config_fits_baud(uint16_t output_mask, uint16_t rate_hz, uint32_t baud)
+{
+    return config_output_bytes_per_s(output_mask, rate_hz) * 10u <= baud / 10u * 9u;
+}
+
+static int in_range(float v, float lo, float hi) { return v >= lo && v <= hi; }
+
+int config_valid(const struct config *c)
+{
+    if (c->rate_hz < 1 || c->rate_hz > 50 || (c->output_mask & ~OUT_ALL_MASK) ||
+        !config_baud_supported(c->baud) || c->mount_index >= MOUNTING_COUNT ||
+        c->can_mfr_code > 2047 || c->can_address > 251 ||
+        !in_range(c->disturb_field_pct, 0.1f, 100.0f) || !in_range(c->disturb_dip_deg, 0.1f, 90.0f) ||
+        !config_fits_baud(c->output_mask, c->rate_hz, c->baud)) {
+        return 0;
+    }
+    const struct decl_config *d = &c->decl;
+    if (d->mode > DECL_AUTO || !in_range(d->decl_deg, -180.0f, 180.0f)) {
+        return 0;
+    }
+    if (d->mode == DECL_AUTO &&
+        (!in_range(d->lat_deg, -90.0f, 90.0f) || !in_range(d->lon_deg, -180.0f, 180.0f) ||
+         !isfinite(d->alt_m) || !isfinite(d->field_ut) || !isfinite(d->dip_deg) || d->zone > 2)) {
+        return 0;
+    }
+    return 1;
+}

@@ -1,0 +1,235 @@
+#include "sim_runner.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "firmware/app.h"
+#include "firmware/text.h"
+#include "log_parser.h"
+#include "replay_hal.h"
+
+/* The whole device state: static, as on the board (and too big for a small stack). */
+static struct app g_app;
+static struct replay_hal g_replay;
+static struct hal g_hal;
+
+struct script_event {
+    double t_s;
+    char bytes[SIM_LINE_MAX + 2];
+    uint32_t len;
+};
+
+struct runner {
+    const struct sim_io *io;
+    struct log_parser log;
+    long log_line_no;
+    long script_line_no;
+    int script_eof;
+    int have_event;
+    struct script_event event;
+    int have_origin;
+    double origin_s;
+};
+
+static void report(const struct runner *r, const char *file, long line_no, const char *msg)
+{
+    char buf[160];
+    struct text_buf t;
+    text_init(&t, buf, sizeof buf);
+    text_puts(&t, file);
+    text_putc(&t, ':');
+    text_put_int(&t, (int32_t)line_no);
+    text_puts(&t, ": ");
+    text_puts(&t, msg);
+    r->io->err(r->io->ctx, buf);
+}
+
+/* Read the next script event into r->event; skips comments and reports bad lines. */
+static void next_script_event(struct runner *r)
+{
+    r->have_event = 0;
+    if (!r->io->script_line || r->script_eof) {
+        return;
+    }
+    char line[SIM_LINE_MAX];
+    for (;;) {
+        int n = r->io->script_line(r->io->ctx, line, sizeof line);
+        if (n == -1) {
+            r->script_eof = 1;
+            return;
+        }
+        r->script_line_no++;
+        if (n == -2) {
+            report(r, "script", r->script_line_no, "line too long; skipped");
+            continue;
+        }
+        size_t len = (size_t)n;
+        if (len > 0 && line[len - 1] == '\r') {
+            len--;
+        }
+        size_t k = 0;
+        while (k < len && (line[k] == ' ' || line[k] == '\t')) {
+            k++;
+        }
+        if (k == len || line[k] == '#') {
+            continue;
+        }
+        size_t e = k;
+        while (e < len && line[e] != ' ' && line[e] != '\t') {
+            e++;
+        }
+        double t;
+        if (!text_parse_double(line + k, e - k, &t)) {
+            report(r, "script", r->script_line_no, "time is not a number; line skipped");
+            continue;
+        }
+        /* The bytes are everything after the one separator, sent exactly, then CR LF. */
+        size_t b = (e < len) ? e + 1 : len;
+        r->event.t_s = t;
+        memcpy(r->event.bytes, line + b, len - b);
+        r->event.bytes[len - b] = '\r';
+        r->event.bytes[len - b + 1] = '\n';
+        r->event.len = (uint32_t)(len - b + 2);
+        r->have_event = 1;
+        return;
+    }
+}
+
+/* Simulated clock: microseconds since one second before the earliest time seen. */
+static uint64_t to_clock_us(const struct runner *r, double t_s)
+{
+    double us = (t_s - r->origin_s) * 1e6;
+    return us <= 0.0 ? 0u : (uint64_t)llround(us);
+}
+
+static void advance_clock(uint64_t t_us)
+{
+    if (t_us > g_replay.now_us) {
+        g_replay.now_us = t_us;
+    }
+}
+
+static void deliver_event(struct runner *r)
+{
+    advance_clock(to_clock_us(r, r->event.t_s));
+    if (!replay_hal_rx_push(&g_replay, (const uint8_t *)r->event.bytes, r->event.len)) {
+        report(r, "script", r->script_line_no, "serial receive queue overflow; bytes dropped");
+    }
+    app_poll(&g_app);
+    next_script_event(r);
+}
+
+/* Next valid log row; 0 at end of file. Bad rows are reported and skipped. */
+static int next_row(struct runner *r, struct log_row *row, int *bad_header)
+{
+    char line[SIM_LINE_MAX];
+    for (;;) {
+        int n = r->io->log_line(r->io->ctx, line, sizeof line);
+        if (n == -1) {
+            return 0;
+        }
+        r->log_line_no++;
+        if (n == -2) {
+            report(r, "log", r->log_line_no, "line too long; skipped");
+            continue;
+        }
+        const char *why = "";
+        switch (log_parser_line(&r->log, line, (size_t)n, row, &why)) {
+        case LOG_SKIP:
+        case LOG_HEADER:
+            break;
+        case LOG_ROW:
+            return 1;
+        case LOG_BAD_ROW:
+            report(r, "log", r->log_line_no, why);
+            break;
+        case LOG_BAD_HEADER:
+            report(r, "log", r->log_line_no, why);
+            *bad_header = 1;
+            return 0;
+        }
+    }
+}
+
+static void fill_sample(const struct runner *r, const struct log_row *row, struct hal_sample *s)
+{
+    s->t_us = to_clock_us(r, row->t_s);
+    for (int i = 0; i < 3; i++) {
+        s->mag_ut[i] = (float)row->v[COL_MX + i];
+        s->acc_g[i] = (float)row->v[COL_AX + i];
+    }
+    s->temp_c = row->has_temp ? (float)row->v[COL_TEMP] : 0.0f;
+    s->flags = HAL_SAMPLE_MAG_OK | HAL_SAMPLE_ACC_OK | (row->has_temp ? HAL_SAMPLE_TEMP_OK : 0u);
+}
+
+static int load_state(const struct sim_io *io)
+{
+    if (!io->state_load) {
+        return 0;
+    }
+    int rc = io->state_load(io->ctx, g_replay.nv, sizeof g_replay.nv);
+    if (rc < 0) {
+        io->err(io->ctx, "state: cannot read the state file");
+        return 3;
+    }
+    g_replay.nv_backed = 1;
+    if (rc == 0 && io->state_store(io->ctx, 0, g_replay.nv, sizeof g_replay.nv) != 0) {
+        /* A fresh device: the file is created as erased flash. */
+        io->err(io->ctx, "state: cannot create the state file");
+        return 3;
+    }
+    return 0;
+}
+
+int sim_run(const struct sim_io *io, const struct sim_options *opt)
+{
+    static struct runner r;
+    memset(&r, 0, sizeof r);
+    r.io = io;
+    log_parser_init(&r.log);
+    replay_hal_init(&g_replay, &g_hal, io, opt->stamp);
+    int rc = load_state(io);
+    if (rc != 0) {
+        return rc;
+    }
+
+    struct log_row row;
+    int bad_header = 0;
+    int have_row = next_row(&r, &row, &bad_header);
+    if (!r.log.header_done || bad_header) {
+        io->err(io->ctx, "log: no valid header (need t_s,mag_x_uT,mag_y_uT,mag_z_uT,acc_x_g,acc_y_g,acc_z_g[,temp_C])");
+        return 2;
+    }
+    next_script_event(&r);
+    double first = have_row ? row.t_s : 0.0;
+    if (r.have_event && (!have_row || r.event.t_s < first)) {
+        first = r.event.t_s;
+    }
+    r.origin_s = first - 1.0;
+    if (have_row) {
+        memcpy(g_replay.stamp_text, row.t_text, sizeof row.t_text);
+    }
+
+    /* Power on one simulated second before the first event. */
+    app_init(&g_app, &g_hal);
+
+    while (have_row) {
+        while (r.have_event && r.event.t_s <= row.t_s) {
+            deliver_event(&r);
+        }
+        advance_clock(to_clock_us(&r, row.t_s));
+        fill_sample(&r, &row, &g_replay.pending);
+        g_replay.has_pending = 1;
+        memcpy(g_replay.stamp_text, row.t_text, sizeof row.t_text);
+        app_poll(&g_app);
+        have_row = next_row(&r, &row, &bad_header);
+        if (bad_header) {
+            return 2;
+        }
+    }
+    while (r.have_event) {
+        deliver_event(&r);
+    }
+    app_poll(&g_app);
+    return 0;
+}

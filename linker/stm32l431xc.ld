@@ -1,0 +1,85 @@
+/*
+ * stm32l431xc.ld — STM32L431xC (256 KiB flash, 64 KiB SRAM), the product board.
+ *
+ * Flash: the image gets the first 240 KiB; the last 16 KiB (pages 120..127, 2 KiB each) is
+ * the parameter area, its own region so the image can never grow into it (the link fails
+ * first). SRAM: SRAM1 (48 KiB at 0x20000000) and SRAM2 (16 KiB, at 0x10000000 and aliased
+ * at 0x2000C000) form one contiguous 64 KiB at 0x20000000 (RM0394, memory organisation).
+ *
+ * The stack sits at the BOTTOM of RAM: an overflow runs below 0x20000000 and faults instead
+ * of silently overwriting .data/.bss. No heap: nothing here defines a heap region and the
+ * image has no _sbrk, so a stray malloc fails the link.
+ */
+ENTRY(Reset_Handler)
+
+_stack_size = 0x2000;   /* 8 KiB; tools/stack_report.py gives the worst call path */
+
+MEMORY
+{
+    FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 240K
+    PARAM (r)   : ORIGIN = 0x0803C000, LENGTH = 16K
+    RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 64K
+}
+
+/* For targets/stm32l431/flash_nv.c: where the parameter area is. */
+__param_flash_start = ORIGIN(PARAM);
+__param_flash_size = LENGTH(PARAM);
+
+SECTIONS
+{
+    .isr_vector ORIGIN(FLASH) :
+    {
+        KEEP(*(.isr_vector))
+    } > FLASH
+
+    .text :
+    {
+        *(.text .text.*)
+        *(.rodata .rodata.* .constdata .constdata.*)
+        . = ALIGN(4);
+    } > FLASH
+
+    .ARM.extab : { *(.ARM.extab* .gnu.linkonce.armextab.*) } > FLASH
+    .ARM.exidx :
+    {
+        __exidx_start = .;
+        *(.ARM.exidx* .gnu.linkonce.armexidx.*)
+        __exidx_end = .;
+    } > FLASH
+
+    .stack (NOLOAD) :
+    {
+        . = ALIGN(8);
+        __stack_bottom = .;
+        . += _stack_size;
+        . = ALIGN(8);
+        __stack_top = .;
+    } > RAM
+
+    .data :
+    {
+        . = ALIGN(4);
+        __data_start = .;
+        *(.data .data.*)
+        *(.ramfunc .ramfunc.*)
+        . = ALIGN(4);
+        __data_end = .;
+    } > RAM AT > FLASH
+    __data_load = LOADADDR(.data);
+
+    .bss (NOLOAD) :
+    {
+        . = ALIGN(4);
+        __bss_start = .;
+        *(.bss .bss.*)
+        *(COMMON)
+        . = ALIGN(4);
+        __bss_end = .;
+    } > RAM
+
+    /DISCARD/ : { *(.note.GNU-stack) *(.gnu_debuglink) }
+}
+
+ASSERT(ADDR(.isr_vector) == ORIGIN(FLASH), "vector table must be at the start of flash")
+ASSERT(__data_load + (__data_end - __data_start) <= ORIGIN(PARAM),
+       "image overlaps the parameter flash area")

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs the Debian packages this project builds and tests with. Idempotent; needs root
+# (or sudo). Skips apt entirely when everything is already present.
+set -euo pipefail
+PKGS=(cmake ninja-build gcc g++ make python3
+      gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi
+      libcmocka-dev libeigen3-dev
+      gpsd gpsd-tools gpsd-clients
+      qemu-system-arm can-utils libgpiod-dev
+      valgrind)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+echo "setup: installing ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

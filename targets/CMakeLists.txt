@@ -1,0 +1,1 @@
+# Board images. Filled in per board in targets/<board>/.
