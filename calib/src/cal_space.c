@@ -11,8 +11,8 @@ void cal_space_options_default(struct cal_space_options *opt)
 {
     opt->expected_field_ut = 0.0f;
     /* Soft iron legitimately scales the apparent field: gains 0.7-1.3 move the geometric
-     * mean radius by up to ~30 %; beyond that it is a wrong field or wrong units. */
-    opt->field_tol_pct = 35.0f;
+     * mean radius by up to 1/0.7 = +43 %; beyond 50 % it is a wrong field or wrong units. */
+    opt->field_tol_pct = 50.0f;
     /* 2 % of M: ten times a good sensor's noise; above it the heading error of the fit
      * exceeds ~0.5° in a weak horizontal field. */
     opt->max_residual_pct = 2.0f;

@@ -50,8 +50,8 @@ int wmm_evaluate(float lat_deg, float lon_deg, float alt_m, float decimal_year,
     float geocentric_nt[3];
     wmm_synthesize(&pos, sin_lon, cos_lon, dt_yr, geocentric_nt);
 
-    /* Rotate north/down by psi - lat from the geocentric to the geodetic frame (WMM report,
-     * eq. 17); east is common to both. */
+    /* Rotate north/down by psi - lat from the geocentric to the geodetic frame (WMM
+     * technical report); east is common to both. */
     const float x_nt = geocentric_nt[0] * pos.cos_dpsi - geocentric_nt[2] * pos.sin_dpsi;
     const float y_nt = geocentric_nt[1];
     const float z_nt = geocentric_nt[0] * pos.sin_dpsi + geocentric_nt[2] * pos.cos_dpsi;
@@ -63,7 +63,11 @@ int wmm_evaluate(float lat_deg, float lon_deg, float alt_m, float decimal_year,
         decl_deg = 180.0f;
     }
     float incl_deg = atan2f(z_nt, h_nt) * WMM_RAD_TO_DEG;
-    incl_deg = fminf(fmaxf(incl_deg, -90.0f), 90.0f);
+    if (incl_deg > 90.0f) {
+        incl_deg = 90.0f; /* same rounding above pi/2 */
+    } else if (incl_deg < -90.0f) {
+        incl_deg = -90.0f;
+    }
 
     out->decl_deg = decl_deg;
     out->incl_deg = incl_deg;

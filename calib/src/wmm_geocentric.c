@@ -40,7 +40,8 @@ void wmm_sincos_deg(float angle_deg, float *sin_out, float *cos_out)
         s = -sinf(r);
         c = -cosf(r);
     }
-    /* +0 instead of -0 (e.g. sin(180)): keeps +180 and -180 bit-identical downstream. */
+    /* +0 instead of -0 (cos 90 = -sin 0 above): a pole gives cos_psi = +0, and no -0 can
+     * reach the atan2f() calls, whose result depends on the sign of a zero. */
     *sin_out = s + 0.0f;
     *cos_out = c + 0.0f;
 }

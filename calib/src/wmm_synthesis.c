@@ -2,7 +2,7 @@
  * wmm_synthesis.c - the WMM2025 spherical harmonic sum (degree and order 12) in float32.
  *
  * With Schmidt semi-normalised associated Legendre functions P_n^m(sin psi), geocentric
- * latitude psi, longitude lon and (a/r), a = 6371.2 km (WMM report, eqs. 10-12):
+ * latitude psi, longitude lon and (a/r), a = 6371.2 km (WMM technical report):
  *   X' = -sum (a/r)^(n+2) (g cos m lon + h sin m lon) dP_n^m/dpsi
  *   Y' =  sum (a/r)^(n+2) m (g sin m lon - h cos m lon) P_n^m / cos psi
  *   Z' = -sum (n+1) (a/r)^(n+2) (g cos m lon + h sin m lon) P_n^m

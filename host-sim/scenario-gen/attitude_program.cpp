@@ -124,6 +124,10 @@ ProgramSample evaluate_program(const Scenario &s, double t_s, int segment_hint)
     case SegmentKind::Move:
         a = move_attitude(seg, tau);
         break;
+    case SegmentKind::Turn:
+        a = seg.from;
+        a.heading_deg += seg.rate_dps * tau;
+        break;
     case SegmentKind::Rotate:
         a = rotate_attitude(seg.from, seg.rate_dps, seg.duration_s, tau);
         break;

@@ -13,7 +13,7 @@ namespace {
 
 void put_vec(std::FILE *f, const char *key, const Eigen::Vector3d &v)
 {
-    std::fprintf(f, " %s %.9g %.9g %.9g", key, v(0), v(1), v(2));
+    std::fprintf(f, " %s %.9g %.9g %.9g", key, v(0) + 0.0, v(1) + 0.0, v(2) + 0.0);  // +0: no "-0"
 }
 
 void put_mat(std::FILE *f, const Eigen::Matrix3d &m)

@@ -33,7 +33,7 @@ struct FactoryAxis {
     Eigen::Vector3d nonorth_deg = Eigen::Vector3d::Zero();  // θa, θb, θc
 };
 
-enum class SegmentKind { Hold, Move, Rotate };
+enum class SegmentKind { Hold, Move, Turn, Rotate };
 
 // One primitive segment of the program (sweeps are expanded into holds and moves).
 struct Segment {
@@ -41,8 +41,8 @@ struct Segment {
     double t_start_s = 0.0;   // from t0
     double duration_s = 0.0;
     Attitude from;            // attitude at the segment start
-    Attitude to;              // hold/move target; for rotate, the attitude at its end
-    double rate_dps = 0.0;    // rotate only
+    Attitude to;              // hold/move target; for turn/rotate, the attitude at its end
+    double rate_dps = 0.0;    // turn and rotate
     Wobble wobble;
     int source_line = 0;
 };

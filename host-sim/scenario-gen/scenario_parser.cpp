@@ -45,7 +45,7 @@ std::vector<std::string> split_words(const std::string &text)
 const std::set<std::string> kSettingKeys = {"rate_hz", "t0", "field", "noise", "mount", "hard_iron",
                                             "soft_iron", "mag_factory", "acc_factory",
                                             "temperature", "seed", "clip"};
-const std::set<std::string> kSegmentKeys = {"hold", "move", "sweep", "rotate", "wobble"};
+const std::set<std::string> kSegmentKeys = {"hold", "move", "sweep", "turn", "rotate", "wobble"};
 
 double number(const Directive &d, size_t i, const char *what)
 {
@@ -197,6 +197,16 @@ public:
         } else if (d.key == "sweep") {
             expect_count(d, 7, "<h0> <h1> <step> <pitch> <roll> <hold_s> <move_s>");
             sweep(d);
+        } else if (d.key == "turn") {
+            expect_count(d, 2, "<seconds> <rate_dps>");
+            const double secs = duration(d, 0);
+            const double rate = number(d, 1, "rate");
+            require(d, rate != 0.0, "turn rate must not be 0");
+            Attitude end = current_;
+            end.heading_deg += rate * secs;
+            Segment seg = make(SegmentKind::Turn, normalize_attitude(end), secs, d);
+            seg.rate_dps = rate;
+            push(seg);
         } else if (d.key == "rotate") {
             expect_count(d, 2, "<seconds> <rate_dps>");
             const double secs = duration(d, 0);
@@ -406,7 +416,7 @@ bool parse_scenario(const std::string &source_name, const std::vector<std::strin
             }
         }
         if (s.segments.empty()) {
-            throw ParseFail{source_name + ": no attitude program (hold, move, sweep or rotate)"};
+            throw ParseFail{source_name + ": no attitude program (hold, move, sweep, turn or rotate)"};
         }
         *out = s;
         return true;

@@ -20,7 +20,7 @@
 
 struct cal_space_options {
     float expected_field_ut;   /* > 0: known local field (WMM/user); else unknown */
-    float field_tol_pct;       /* natural radius within expected ± this, default 35 */
+    float field_tol_pct;       /* natural radius within expected ± this, default 50 */
     float max_residual_pct;    /* RMS residual limit in % of M, default 2 */
     int min_points;            /* accumulated samples needed: 12 SPACE_POINTS (ICD), 10 min */
     int recover_rotation;      /* 1: run the dip-invariant rotation recovery (default) */

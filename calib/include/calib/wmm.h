@@ -73,8 +73,9 @@ int wmm_date_to_decimal_year(int year, int month, int day, float *out_year);
  *   alt_m         height above the WGS84 ellipsoid, [WMM_ALT_MIN_M, WMM_ALT_MAX_M] metres
  *   decimal_year  e.g. from wmm_date_to_decimal_year(); finite, in [WMM_YEAR_MIN, WMM_YEAR_MAX + 1)
  * Degree-12 spherical harmonic synthesis in float32, linear secular variation from 2025.0.
- * Cost: O(12^2) terms, about 2.3k instructions on x86-64 (docs/wmm.md); stack below
- * 100 bytes of locals plus libm's sinf/cosf/atan2f; no heap, no static state; reentrant.
+ * Cost: O(12^2) = 90 terms; about 9.1k instructions on Cortex-M4F (-Os; 7.2k with
+ * -fno-math-errno), 9.4k on x86-64 (docs/wmm.md). Stack: 296 bytes on the deepest path
+ * (Cortex-M4F, -Os, incl. sqrtf); no heap, no static state; reentrant.
  * Returns:
  *   WMM_OK                       result written, date inside [2025.0, 2030.0)
  *   WMM_WARN_DATE_OUTSIDE_MODEL  result written, date outside the validity window

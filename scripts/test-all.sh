@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Sets up a fresh Debian machine and runs every test: host build, the ASan+UBSan build,
+# and the QEMU image's replay comparison. Exit status is ctest's.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup-debian.sh
+jobs=$(nproc 2>/dev/null || echo 2)
+
+# The QEMU image first: the host test suite compares its replay with compass-sim's.
+cmake --preset qemu >/dev/null
+cmake --build --preset qemu -j"$jobs"
+
+cmake --preset host >/dev/null
+cmake --build --preset host -j"$jobs"
+ctest --preset host -j"$jobs"
+
+cmake --preset host-asan >/dev/null
+cmake --build --preset host-asan -j"$jobs"
+ctest --preset host-asan -j"$jobs"

@@ -1,0 +1,20 @@
+# The product image: firmware core + the STM32L431 board HAL.
+# Outputs firmware.elf / .bin / .hex / .map in this build directory.
+add_executable(firmware
+    main.c
+    board_hal.c
+    clock.c
+    timebase.c
+    usart2.c
+    iwdg.c
+    flash_nv.c
+    startup_stm32l431.c
+    ${CMAKE_SOURCE_DIR}/targets/common/startup_common.c
+    ${CMAKE_SOURCE_DIR}/targets/common/byte_ring.c)
+target_include_directories(firmware PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+    ${CMAKE_SOURCE_DIR}/targets/common)
+target_compile_options(firmware PRIVATE ${COMPASS_WARNINGS})
+target_link_libraries(firmware PRIVATE compass_firmware compass_calib m)
+compass_arm_image(firmware
+    LINKER_SCRIPT ${CMAKE_SOURCE_DIR}/linker/stm32l431xc.ld
+    FORBID ${COMPASS_FORBIDDEN_SYMBOLS})

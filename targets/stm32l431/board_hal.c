@@ -1,0 +1,84 @@
+/*
+ * board_hal.c — struct hal for the STM32L431 board: thin adapters from the hal.h
+ * operations to the board drivers.
+ */
+#include "board.h"
+
+#include "clock.h"
+#include "flash_nv.h"
+#include "iwdg.h"
+#include "timebase.h"
+#include "usart2.h"
+
+static uint64_t board_now_us(void *ctx)
+{
+    (void)ctx;
+    return timebase_now_us();
+}
+
+/* No sensor drivers yet: always "nothing ready". Deliberately not a fake sample. */
+static int board_sensor_read(void *ctx, struct hal_sample *out)
+{
+    (void)ctx;
+    (void)out;
+    return 0;
+}
+
+static int board_serial_read(void *ctx, uint8_t *buf, size_t cap)
+{
+    (void)ctx;
+    return usart2_read(buf, cap);
+}
+
+static int board_serial_write(void *ctx, const uint8_t *buf, size_t len)
+{
+    (void)ctx;
+    return usart2_write(buf, len);
+}
+
+static int board_nv_read(void *ctx, uint32_t addr, void *buf, size_t len)
+{
+    (void)ctx;
+    return flash_nv_read(addr, buf, len);
+}
+
+static int board_nv_prog(void *ctx, uint32_t addr, const void *buf, size_t len)
+{
+    (void)ctx;
+    return flash_nv_prog(addr, buf, len);
+}
+
+static int board_nv_erase(void *ctx, uint32_t page)
+{
+    (void)ctx;
+    return flash_nv_erase(page);
+}
+
+static void board_watchdog_kick(void *ctx)
+{
+    (void)ctx;
+    iwdg_kick();
+}
+
+const struct hal board_hal = {
+    .ctx = NULL,
+    .now_us = board_now_us,
+    .sensor_read = board_sensor_read,
+    .serial_read = board_serial_read,
+    .serial_write = board_serial_write,
+    .can_recv = NULL,
+    .can_send = NULL,
+    .nv = {FLASH_NV_PAGE_BYTES, FLASH_NV_PAGE_COUNT, FLASH_NV_PROG_BYTES},
+    .nv_read = board_nv_read,
+    .nv_prog = board_nv_prog,
+    .nv_erase = board_nv_erase,
+    .watchdog_kick = board_watchdog_kick,
+};
+
+void board_init(void)
+{
+    clock_init_hsi16();
+    timebase_init();
+    usart2_init(USART2_DEFAULT_BAUD);
+    iwdg_start();
+}
