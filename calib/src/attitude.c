@@ -23,6 +23,17 @@ float angle_wrap_180(float deg)
     return (r > 180.0f) ? r - 360.0f : r;
 }
 
+/* Length of a finite vector, divided by its largest component first so that the squares
+ * neither overflow (1e30) nor underflow; inf when the length itself exceeds float range. */
+static float scaled_norm(vec3f_t v)
+{
+    float m = fmaxf(fabsf(v.x), fmaxf(fabsf(v.y), fabsf(v.z)));
+    if (!(m > 0.0f)) {
+        return 0.0f;
+    }
+    return m * vec3f_norm(vec3f_scale(v, 1.0f / m));
+}
+
 void attitude_compute(vec3f_t acc, vec3f_t mag, struct attitude *out)
 {
     out->flags = 0;
@@ -31,11 +42,11 @@ void attitude_compute(vec3f_t acc, vec3f_t mag, struct attitude *out)
     out->roll_deg = 0.0f;
     out->level_mag = vec3f(0.0f, 0.0f, 0.0f);
 
-    float acc_norm = vec3f_is_finite(acc) ? vec3f_norm(acc) : 0.0f;
+    float acc_norm = vec3f_is_finite(acc) ? scaled_norm(acc) : 0.0f;
     if (!(acc_norm > 1e-6f) || !isfinite(acc_norm)) {
         out->flags |= ATT_ACC_INVALID;
     }
-    float mag_norm = vec3f_is_finite(mag) ? vec3f_norm(mag) : 0.0f;
+    float mag_norm = vec3f_is_finite(mag) ? scaled_norm(mag) : 0.0f;
     if (!(mag_norm > 1e-6f) || !isfinite(mag_norm)) {
         out->flags |= ATT_MAG_INVALID | ATT_HEADING_UNDEFINED;
     }
@@ -59,17 +70,19 @@ void attitude_compute(vec3f_t acc, vec3f_t mag, struct attitude *out)
         return;
     }
 
-    /* Eq. 2: M2 = Ry(β)·Rx(γ)·M1. */
+    /* Eq. 2: M2 = Ry(β)·Rx(γ)·M1, on the unit field so that huge readings cannot
+     * overflow the squares below. */
+    vec3f_t mu = vec3f_scale(mag, 1.0f / mag_norm);
     float cb = cosf(beta), sb = sinf(beta), cg = cosf(gamma), sg = sinf(gamma);
-    float my1 = cg * mag.y - sg * mag.z;
-    float mz1 = sg * mag.y + cg * mag.z;
-    vec3f_t m2 = vec3f(cb * mag.x + sb * mz1, my1, -sb * mag.x + cb * mz1);
-    out->level_mag = m2;
+    float my1 = cg * mu.y - sg * mu.z;
+    float mz1 = sg * mu.y + cg * mu.z;
+    vec3f_t m2 = vec3f(cb * mu.x + sb * mz1, my1, -sb * mu.x + cb * mz1);
+    out->level_mag = vec3f_scale(m2, mag_norm);
 
     /* A horizontal field below 0.1 % of the total (within ~0.06° of a magnetic pole, or a
      * vertical mounting error) has no usable direction. */
     float horiz = sqrtf(m2.x * m2.x + m2.y * m2.y);
-    if (!(horiz > 1e-3f * mag_norm)) {
+    if (!(horiz > 1e-3f)) {
         out->flags |= ATT_HEADING_UNDEFINED;
         return;
     }

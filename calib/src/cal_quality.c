@@ -63,6 +63,10 @@ float cal_predicted_heading_error_deg(float residual_rms_ut, int points_used, in
         !(horiz_field_ut > 0.0f)) {
         return NAN;
     }
+    /* The fit absorbs 9 degrees of freedom of the magnitude residuals: unbias the RMS
+     * before using it as the noise estimate. */
+    int dof = points_used - 9;
+    float sigma = residual_rms_ut * sqrtf((float)points_used / (float)(dof > 1 ? dof : 1));
     float ratio = (float)n_params / (float)points_used;
-    return RAD_TO_DEG * residual_rms_ut / horiz_field_ut * sqrtf(ratio);
+    return RAD_TO_DEG * sigma / horiz_field_ut * sqrtf(ratio);
 }

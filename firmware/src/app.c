@@ -149,6 +149,11 @@ static void process_sample(struct app *app, const struct hal_sample *s)
         }
     }
 
+    if (mag_ok && acc_ok && app->cal.state == CAL_SESSION_COLLECTING) {
+        cal_report_event(app, cal_session_sample(&app->cal, p->t_us, p->mag_sensor_ut, p->acc_sensor_g,
+                                                 &app->mount_rotation));
+    }
+
     if (!(p->status_bits & SAMPLE_INVALID)) {
         int heading_ok = !(att.flags & ATT_HEADING_UNDEFINED);
         output_accum_add_attitude(&app->accum, p->heading_deg, heading_ok, p->pitch_deg, p->roll_deg);
@@ -170,7 +175,7 @@ static void emit_output(struct app *app)
     }
     const uint32_t st = app->accum.flags_or;
     f.heading_status = STATUS_NORMAL;
-    if (app->cal_active) {
+    if (app->cal.state == CAL_SESSION_COLLECTING) {
         f.heading_status = STATUS_CALIBRATING;
     } else if (st & (SAMPLE_SATURATED | SAMPLE_NEAR_VERTICAL | SAMPLE_INVALID) || !f.heading_valid) {
         f.heading_status = STATUS_OVER_RANGE;

@@ -1,9 +1,235 @@
-/* CAL commands (ICD §5): on-site calibration sessions. */
+/* CAL commands (ICD §5): on-site calibration sessions and their replies.
+ *
+ *   $PMCL,CAL,START,<mode>          → $PMCL,ACK,CAL,START,<mode>
+ *   $PMCL,CAL,POINT[,<ref_deg>]     → $PMCL,ACK,CAL,POINT,CAPTURING, then after 1 s
+ *                                     $PMCL,CAL,POINT,<n>,<coverage %> or ERR,10,MOVED
+ *   $PMCL,CAL,END                   → $PMCL,CAL,RESULT,<OK|FAIL>,<points>,<rms µT>,<rms %>,
+ *                                     <coverage %>,<heading err deg>,<field µT>,<ROT|NOROT>,
+ *                                     <ALL_ATTITUDES|LEVEL_ONLY|reason>  (+ CAL,HINT on FAIL)
+ *   $PMCL,CAL,SAVE | ABORT | CLEAR  → $PMCL,ACK,CAL,<word>
+ */
+#include <math.h>
+
+#include "calib/cal_quality.h"
+#include "firmware/app_internal.h"
 #include "firmware/command_args.h"
+#include "firmware/commands.h"
 #include "firmware/reply.h"
+
+static const struct {
+    const char *name;
+    enum onsite_mode mode;
+} mode_names[] = {{"PLANE_CIRCLE", ONSITE_PLANE_CIRCLE},
+                  {"PLANE_POINTS", ONSITE_PLANE_POINTS},
+                  {"SPACE_POINTS", ONSITE_SPACE_POINTS},
+                  {"SPACE_ROTATION", ONSITE_SPACE_ROTATION}};
+
+/* Reply fields must be finite numbers: a quality figure that is not known prints as 0. */
+static void field_or_zero(struct reply *r, float v, int decimals)
+{
+    reply_field_fixed(r, isfinite(v) ? v : 0.0f, decimals);
+}
+
+void cal_send_result(struct app *app)
+{
+    const struct cal_session *s = &app->cal;
+    const struct cal_quality *q = &s->result.quality;
+    int ok = (q->reason == CAL_OK);
+    struct reply r;
+    reply_begin(&r, "CAL");
+    reply_field(&r, "RESULT");
+    reply_field(&r, ok ? "OK" : "FAIL");
+    reply_field_uint(&r, (uint32_t)cal_session_points(s));
+    field_or_zero(&r, q->residual_rms_ut, 3);
+    field_or_zero(&r, q->residual_pct, 2);
+    field_or_zero(&r, q->coverage_pct, 0);
+    field_or_zero(&r, q->heading_error_deg, 2);
+    field_or_zero(&r, q->field_ut, 2);
+    reply_field(&r, q->rotation_observed ? "ROT" : "NOROT");
+    if (ok) {
+        reply_field(&r, q->level_only ? "LEVEL_ONLY" : "ALL_ATTITUDES");
+    } else {
+        reply_field(&r, cal_reason_name(q->reason));
+    }
+    reply_send(app, &r);
+    if (!ok) {
+        reply_begin(&r, "CAL");
+        reply_field(&r, "HINT");
+        reply_field(&r, cal_reason_advice(q->reason));
+        reply_send(app, &r);
+    }
+}
+
+void cal_report_event(struct app *app, enum cal_event ev)
+{
+    struct reply r;
+    switch (ev) {
+    case CAL_EVENT_NONE:
+        return;
+    case CAL_EVENT_POINT_DONE:
+        reply_begin(&r, "CAL");
+        reply_field(&r, "POINT");
+        reply_field_uint(&r, (uint32_t)cal_session_points(&app->cal));
+        reply_field_fixed(&r, cal_session_coverage_pct(&app->cal), 0);
+        reply_send(app, &r);
+        return;
+    case CAL_EVENT_POINT_MOVED:
+        reply_error(app, ERR_CAL_FAILED, "MOVED: hold still for 1 s and repeat POINT");
+        return;
+    case CAL_EVENT_POINT_INVALID:
+        reply_error(app, ERR_CAL_FAILED, "POINT_INVALID: sensor data missing");
+        return;
+    case CAL_EVENT_PROGRESS:
+        reply_begin(&r, "CAL");
+        reply_field(&r, "PROGRESS");
+        reply_field_uint(&r, (uint32_t)cal_session_points(&app->cal));
+        reply_field_fixed(&r, cal_session_coverage_pct(&app->cal), 0);
+        reply_send(app, &r);
+        return;
+    case CAL_EVENT_AUTO_END:
+        cal_send_result(app);
+        return;
+    }
+}
+
+static void cal_start(struct app *app, struct args *a)
+{
+    if (argc_left(a) != 1) {
+        reply_error(app, ERR_BAD_ARG, "START_NEEDS_MODE");
+        return;
+    }
+    if (app->cal.state == CAL_SESSION_COLLECTING) {
+        reply_error(app, ERR_STATE, "SESSION_ACTIVE: END or ABORT first");
+        return;
+    }
+    for (unsigned i = 0; i < sizeof mode_names / sizeof mode_names[0]; i++) {
+        if (arg_is(a, 0, mode_names[i].name)) {
+            float expected = (app->cfg.decl.mode == DECL_AUTO) ? app->cfg.decl.field_ut : 0.0f;
+            cal_session_start(&app->cal, mode_names[i].mode, expected, app->last.t_us);
+            ack_echo(app, a);
+            return;
+        }
+    }
+    reply_error(app, ERR_BAD_ARG, "UNKNOWN_MODE");
+}
+
+static void cal_point(struct app *app, struct args *a)
+{
+    float ref = 0.0f;
+    int has_ref = 0;
+    if (argc_left(a) > 1 || (argc_left(a) == 1 && !(has_ref = arg_float(a, 0, &ref)))) {
+        reply_error(app, ERR_BAD_ARG, "POINT_REF_HEADING_DEG");
+        return;
+    }
+    if (has_ref && !(ref >= 0.0f && ref < 360.0f)) {
+        reply_error(app, ERR_BAD_ARG, "REF_HEADING_0_TO_360");
+        return;
+    }
+    const struct cal_session *s = &app->cal;
+    if (s->state != CAL_SESSION_COLLECTING ||
+        (s->mode != ONSITE_SPACE_POINTS && s->mode != ONSITE_PLANE_POINTS)) {
+        reply_error(app, ERR_STATE, "NO_POINT_SESSION");
+        return;
+    }
+    if (has_ref && s->mode != ONSITE_PLANE_POINTS) {
+        reply_error(app, ERR_BAD_ARG, "REF_ONLY_IN_PLANE_POINTS");
+        return;
+    }
+    if (s->capture.active) {
+        reply_error(app, ERR_STATE, "CAPTURE_IN_PROGRESS");
+        return;
+    }
+    if (cal_session_point(&app->cal, has_ref, ref, app->hal->now_us(app->hal->ctx)) != CAL_OK) {
+        reply_error(app, ERR_STATE, "POINT_BUFFER_FULL");
+        return;
+    }
+    struct reply r;
+    reply_begin(&r, "ACK");
+    reply_field(&r, "CAL");
+    reply_field(&r, "POINT");
+    reply_field(&r, "CAPTURING");
+    reply_send(app, &r);
+}
+
+static void cal_end(struct app *app, struct args *a)
+{
+    (void)a;
+    if (app->cal.state != CAL_SESSION_COLLECTING) {
+        reply_error(app, ERR_STATE, "NO_SESSION");
+        return;
+    }
+    cal_session_end(&app->cal, &app->mount_rotation);
+    cal_send_result(app);
+}
+
+static int store_onsite(struct app *app, const struct onsite_record *rec)
+{
+    if (param_store_save(app->hal, PARAM_AREA_ONSITE, ONSITE_RECORD_KIND, ONSITE_RECORD_VERSION, rec,
+                         sizeof *rec) != HAL_OK) {
+        reply_error(app, ERR_STORE, "CAL_WRITE_FAILED: previous calibration kept");
+        return 0;
+    }
+    app->onsite = *rec;
+    app->onsite_status = PARAM_LOADED;
+    return 1;
+}
+
+static void cal_save(struct app *app, struct args *a)
+{
+    const struct cal_session *s = &app->cal;
+    if (s->state != CAL_SESSION_SOLVED || s->result.quality.reason != CAL_OK) {
+        reply_error(app, ERR_CAL_FAILED, "NO_OK_RESULT_TO_SAVE");
+        return;
+    }
+    if (store_onsite(app, &s->pending)) {
+        app->cal.state = CAL_SESSION_IDLE;
+        ack_echo(app, a);
+    }
+}
+
+static void cal_abort(struct app *app, struct args *a)
+{
+    if (app->cal.state == CAL_SESSION_IDLE) {
+        reply_error(app, ERR_STATE, "NO_SESSION");
+        return;
+    }
+    cal_session_abort(&app->cal);
+    ack_echo(app, a);
+}
+
+static void cal_clear(struct app *app, struct args *a)
+{
+    if (app->cal.state == CAL_SESSION_COLLECTING) {
+        reply_error(app, ERR_STATE, "SESSION_ACTIVE: END or ABORT first");
+        return;
+    }
+    /* Cleared is stored as a record of its own, so a power cut can never bring an older
+     * calibration back (erasing the two pages one after the other could). */
+    struct onsite_record none;
+    onsite_record_none(&none);
+    if (store_onsite(app, &none)) {
+        ack_echo(app, a);
+    }
+}
 
 void commands_cal(struct app *app, struct args *a)
 {
-    (void)a;
-    reply_error(app, ERR_STATE, "CAL_ENGINE_NOT_IN_THIS_BUILD");
+    static const struct {
+        const char *word;
+        int args; /* -1: handler checks */
+        void (*fn)(struct app *, struct args *);
+    } table[] = {{"START", -1, cal_start}, {"POINT", -1, cal_point}, {"END", 0, cal_end},
+                 {"SAVE", 0, cal_save}, {"ABORT", 0, cal_abort}, {"CLEAR", 0, cal_clear}};
+    for (unsigned i = 0; i < sizeof table / sizeof table[0]; i++) {
+        if (arg_is(a, 0, table[i].word)) {
+            a->base++;
+            if (table[i].args >= 0 && argc_left(a) != table[i].args) {
+                reply_error(app, ERR_BAD_ARG, "UNEXPECTED_ARGUMENTS");
+                return;
+            }
+            table[i].fn(app, a);
+            return;
+        }
+    }
+    reply_error(app, ERR_BAD_ARG, "UNKNOWN_CAL_COMMAND");
 }

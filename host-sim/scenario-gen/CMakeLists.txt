@@ -9,7 +9,8 @@ add_library(scenario_gen_core STATIC
     mount_table.cpp
     sensor_model.cpp
     output_writer.cpp)
-target_include_directories(scenario_gen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${EIGEN3_INCLUDE_DIR})
+target_include_directories(scenario_gen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(scenario_gen_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR})
 target_compile_options(scenario_gen_core PRIVATE -Wall -Wextra -Werror -Wshadow)
 
 add_executable(scenario-gen main.cpp)

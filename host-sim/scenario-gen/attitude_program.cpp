@@ -108,10 +108,13 @@ ProgramSample evaluate_program(const Scenario &s, double t_s, int segment_hint)
     }
     const int n = static_cast<int>(s.segments.size());
     int i = std::clamp(segment_hint, 0, n - 1);
-    while (i > 0 && t_s < s.segments[static_cast<size_t>(i)].t_start_s) {
+    // Segment starts are sums of durations and carry rounding: a sample within 1 ns of a
+    // boundary belongs to the later segment.
+    constexpr double kBoundaryS = 1e-9;
+    while (i > 0 && t_s < s.segments[static_cast<size_t>(i)].t_start_s - kBoundaryS) {
         --i;
     }
-    while (i + 1 < n && t_s >= s.segments[static_cast<size_t>(i + 1)].t_start_s) {
+    while (i + 1 < n && t_s >= s.segments[static_cast<size_t>(i + 1)].t_start_s - kBoundaryS) {
         ++i;
     }
     const Segment &seg = s.segments[static_cast<size_t>(i)];

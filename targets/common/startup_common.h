@@ -1,6 +1,6 @@
 /*
- * startup_common.h — what every board's startup file and linker script share: the symbols
- * the linker scripts define (linker/*.ld) and the C run-time set-up both boards run.
+ * startup_common.h — what every board's startup file shares: the symbols the linker
+ * scripts in linker/ define, and the C run-time set-up every Reset_Handler runs first.
  */
 #ifndef TARGETS_STARTUP_COMMON_H
 #define TARGETS_STARTUP_COMMON_H

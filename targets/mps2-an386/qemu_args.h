@@ -3,7 +3,7 @@
  * from SYS_GET_CMDLINE. Portable C, no I/O, no heap; tested on the host.
  *
  * SYS_GET_CMDLINE hands over the arguments joined by spaces, so host-sim/qemu-replay
- * percent-encodes every argument (any byte outside [A-Za-z0-9._/:+=@-] becomes %XX):
+ * percent-encodes every argument (any byte outside [A-Za-z0-9._/:+-] becomes %XX):
  * paths with spaces, commas (QEMU's option separator) or '%' survive the trip.
  */
 #ifndef MPS2_QEMU_ARGS_H

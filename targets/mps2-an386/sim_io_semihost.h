@@ -38,11 +38,21 @@ struct sim_io_semihost {
     int state_handle;            /* kept open "r+b" once loaded or created */
 };
 
-/* Opens every file args names and fills io (callbacks NULL for absent flags). Reports a
- * failure on stderr and returns the exit status for it: 0 when all is open, 1 when a
- * file cannot be opened (ICD §3: non-zero with a clear message). */
+/* Opens the console: host stdout (":tt" for write) and, when the host has
+ * SH_EXT_STDOUT_STDERR, host stderr (":tt" for append). Returns 0, or 1 without stdout. */
+int sim_io_semihost_init(struct sim_io_semihost *s);
+
+/* Opens every file args names (args->log_path must be set) and fills io; callbacks are
+ * NULL for absent flags. Reports a failure on stderr and returns the exit status for it:
+ * 0 when all is open, 1 when a file cannot be opened (as compass-sim: ICD §3). */
 int sim_io_semihost_open(struct sim_io_semihost *s, const struct qemu_args *args,
                          struct sim_io *io);
+
+/* Writes len bytes to the host's stdout (buffered until close). */
+void sim_io_semihost_stdout(struct sim_io_semihost *s, const char *buf, size_t len);
+
+/* Writes text as it is to the host's stderr (or the debug console as a fallback). */
+void sim_io_semihost_stderr(const struct sim_io_semihost *s, const char *text);
 
 /* Writes a message line to the host's stderr (or the debug console as a fallback). */
 void sim_io_semihost_error(struct sim_io_semihost *s, const char *msg);

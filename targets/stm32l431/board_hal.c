@@ -36,6 +36,12 @@ static int board_serial_write(void *ctx, const uint8_t *buf, size_t len)
     return usart2_write(buf, len);
 }
 
+static int board_serial_set_baud(void *ctx, uint32_t baud)
+{
+    (void)ctx;
+    return usart2_set_baud(baud) == 0 ? (int)HAL_OK : (int)HAL_EINVAL;
+}
+
 static int board_nv_read(void *ctx, uint32_t addr, void *buf, size_t len)
 {
     (void)ctx;
@@ -66,6 +72,7 @@ const struct hal board_hal = {
     .sensor_read = board_sensor_read,
     .serial_read = board_serial_read,
     .serial_write = board_serial_write,
+    .serial_set_baud = board_serial_set_baud,
     .can_recv = NULL,
     .can_send = NULL,
     .nv = {FLASH_NV_PAGE_BYTES, FLASH_NV_PAGE_COUNT, FLASH_NV_PROG_BYTES},

@@ -102,6 +102,7 @@
 #define USART_CR1_RE (1u << 2)
 #define USART_CR1_TE (1u << 3)
 #define USART_CR1_RXNEIE (1u << 5)
+#define USART_CR1_TCIE (1u << 6)
 #define USART_CR1_TXEIE (1u << 7)
 #define USART_CR3_EIE (1u << 0)
 #define USART_ISR_PE (1u << 0)
@@ -109,6 +110,7 @@
 #define USART_ISR_NF (1u << 2)
 #define USART_ISR_ORE (1u << 3)
 #define USART_ISR_RXNE (1u << 5)
+#define USART_ISR_TC (1u << 6)
 #define USART_ISR_TXE (1u << 7)
 #define USART_ICR_ERRORS 0x0Fu /* PECF | FECF | NCF | ORECF */
 

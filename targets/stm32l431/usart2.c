@@ -21,11 +21,18 @@ static struct byte_ring s_rx; /* ISR produces, main loop consumes */
 static struct byte_ring s_tx; /* main loop produces, ISR consumes */
 static volatile uint32_t s_rx_overflows;
 static volatile uint32_t s_rx_errors;
+static volatile uint32_t s_pending_brr; /* 0 = no speed change waiting */
 
 static void gpio_pin_af(uint32_t pin, uint32_t af)
 {
     GPIOA_MODER = (GPIOA_MODER & ~(3u << (2u * pin))) | (GPIO_MODE_AF << (2u * pin));
     GPIOA_AFRL = (GPIOA_AFRL & ~(0xFu << (4u * pin))) | (af << (4u * pin));
+}
+
+/* Oversampling by 16: BRR = f_ck / baud, rounded. */
+static uint32_t brr_for(uint32_t baud)
+{
+    return (BOARD_PCLK1_HZ + baud / 2u) / baud;
 }
 
 void usart2_init(uint32_t baud)
@@ -46,8 +53,7 @@ void usart2_init(uint32_t baud)
     USART2_CR1 = 0u; /* UE = 0: BRR and the frame format are writable only while disabled */
     USART2_CR2 = 0u; /* 1 stop bit */
     USART2_CR3 = 0u;
-    /* Oversampling by 16: BRR = f_ck / baud, rounded (16 MHz / 19200 -> 833, 0.04 % off). */
-    USART2_BRR = (BOARD_PCLK1_HZ + baud / 2u) / baud;
+    USART2_BRR = brr_for(baud); /* 16 MHz / 19200 -> 833, 0.04 % fast */
     USART2_ICR = USART_ICR_ERRORS;
     cm_nvic_set_priority(STM32_IRQ_USART2, USART2_IRQ_PRIORITY);
     cm_nvic_enable(STM32_IRQ_USART2);
@@ -67,6 +73,16 @@ void USART2_IRQHandler(void)
         if (!byte_ring_push(&s_rx, byte)) {
             s_rx_overflows = s_rx_overflows + 1u;
         }
+    }
+    if ((USART2_CR1 & USART_CR1_TCIE) != 0u && (isr & USART_ISR_TC) != 0u &&
+        byte_ring_count(&s_tx) == 0u) {
+        /* Everything queued has gone: switch speed. BRR is writable only with UE = 0. */
+        uint32_t cr1 = USART2_CR1 & ~(USART_CR1_TCIE | USART_CR1_TXEIE);
+        USART2_CR1 = 0u;
+        USART2_BRR = s_pending_brr;
+        s_pending_brr = 0u;
+        USART2_CR1 = cr1;
+        return;
     }
     if ((USART2_CR1 & USART_CR1_TXEIE) != 0u && (isr & USART_ISR_TXE) != 0u) {
         uint8_t byte;
@@ -99,6 +115,26 @@ int usart2_write(const uint8_t *buf, size_t len)
         cm_irq_restore(primask);
     }
     return (int)n;
+}
+
+int usart2_set_baud(uint32_t baud)
+{
+    if (baud == 0u || baud > BOARD_PCLK1_HZ / 16u) {
+        return -22;
+    }
+    uint32_t brr = brr_for(baud);
+    /* Actual rate f/brr vs the wanted one: reject more than 1 % error (and BRR < 16). */
+    uint64_t actual_x100 = (uint64_t)BOARD_PCLK1_HZ * 100u / brr;
+    uint64_t want_x100 = (uint64_t)baud * 100u;
+    uint64_t diff = actual_x100 > want_x100 ? actual_x100 - want_x100 : want_x100 - actual_x100;
+    if (brr < 16u || brr > 0xFFFFu || diff * 100u > want_x100) {
+        return -22;
+    }
+    uint32_t primask = cm_irq_save();
+    s_pending_brr = brr;
+    USART2_CR1 |= USART_CR1_TCIE; /* TC fires once the last queued byte is out */
+    cm_irq_restore(primask);
+    return 0;
 }
 
 struct usart2_stats usart2_get_stats(void)

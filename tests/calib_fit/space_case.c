@@ -30,6 +30,8 @@ void heading_error_grid(const struct synth_distortion *d, const double a[3][3],
 {
     out->level_max_deg = 0.0;
     out->tilt_max_deg = 0.0;
+    double s_level = 0.0, s_tilt = 0.0;
+    int n_level = 0, n_tilt = 0;
     for (int hi = 0; hi < 24; hi++) {
         for (int pi = -2; pi <= 2; pi++) {
             for (int ri = -2; ri <= 2; ri++) {
@@ -41,15 +43,21 @@ void heading_error_grid(const struct synth_distortion *d, const double a[3][3],
                     m2[i] = a[i][0] * m1[0] + a[i][1] * m1[1] + a[i][2] * m1[2] + c[i];
                 }
                 double e = fabs(synth_angle_diff_deg(synth_heading_deg(g, m2), synth_heading_deg(g, b)));
-                if (pi == 0 && ri == 0 && e > out->level_max_deg) {
-                    out->level_max_deg = e;
+                if (pi == 0 && ri == 0) {
+                    out->level_max_deg = fmax(out->level_max_deg, e);
+                    s_level += e * e;
+                    n_level++;
                 }
+                s_tilt += e * e;
+                n_tilt++;
                 if (e > out->tilt_max_deg) {
                     out->tilt_max_deg = e;
                 }
             }
         }
     }
+    out->level_rms_deg = sqrt(s_level / n_level);
+    out->tilt_rms_deg = sqrt(s_tilt / n_tilt);
 }
 
 void heading_error_grid_params(const struct synth_distortion *d, const struct onsite_params *p,

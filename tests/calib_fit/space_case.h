@@ -31,6 +31,8 @@ void space_case_icosa(struct space_case *sc, struct synth_rng *rng, double acc_n
 struct heading_errors {
     double level_max_deg;    /* pitch = roll = 0, all headings */
     double tilt_max_deg;     /* pitch, roll in [-60, 60] */
+    double level_rms_deg;
+    double tilt_rms_deg;
 };
 
 /* Heading error of a correction m2 = A·m1 + c over a grid of attitudes, evaluated on the

@@ -40,7 +40,7 @@ static void test_space_truth_12_points(void **state)
     struct cal_space_options opt;
     cal_space_options_default(&opt);
     double worst_h = 0, worst_w = 0, worst_rot = 0, worst_level = 0, worst_tilt = 0;
-    double worst_level_dip70 = 0, worst_tilt_dip70 = 0;
+    double worst_norm = 0, sum_level2 = 0, sum_tilt2 = 0, worst_pred_ratio = 0; /* sum pred^2 */
     static struct space_case sc;
     const int cases = 300;
     for (int k = 0; k < cases; k++) {
@@ -63,30 +63,39 @@ static void test_space_truth_12_points(void **state)
                 dw = fmax(dw, fabs(res.soft_w.m[i][j] - sc.d.w[i][j]));
             }
         }
-        double drot = rotation_diff_deg(&res.rotation, sc.d.r);
         struct heading_errors he;
         heading_error_grid_params(&sc.d, &res.params, &he);
+        double horiz = sc.d.field_ut * cos(sc.d.dip_deg * 0.017453292519943295);
+        double noise_deg = rad_deg(sc.d.noise_ut / horiz);   /* one reading's heading noise */
         worst_h = fmax(worst_h, dh);
         worst_w = fmax(worst_w, dw);
-        worst_rot = fmax(worst_rot, drot);
+        worst_rot = fmax(worst_rot, rotation_diff_deg(&res.rotation, sc.d.r));
         worst_level = fmax(worst_level, he.level_max_deg);
         worst_tilt = fmax(worst_tilt, he.tilt_max_deg);
-        if (fabs(sc.d.dip_deg) <= 70.0) {
-            worst_level_dip70 = fmax(worst_level_dip70, he.level_max_deg);
-            worst_tilt_dip70 = fmax(worst_tilt_dip70, he.tilt_max_deg);
-        }
-        /* Predicted error must not be wildly optimistic: compare with the grid. */
-        assert_true(res.quality.heading_error_deg > 0.0f);
+        worst_norm = fmax(worst_norm, he.tilt_max_deg / noise_deg);
+        sum_level2 += he.level_rms_deg * he.level_rms_deg;
+        sum_tilt2 += he.tilt_rms_deg * he.tilt_rms_deg;
+        worst_pred_ratio += (double)res.quality.heading_error_deg * res.quality.heading_error_deg;
     }
-    printf("truth, %d cases, 12 points, 20 nT: worst |dh| %.4f uT, |dW| %.5f, rot %.4f deg\n",
+    double level_rms = sqrt(sum_level2 / cases), tilt_rms = sqrt(sum_tilt2 / cases);
+    /* With 12 points one case's residual has 3 degrees of freedom, so the prediction is
+     * judged on the ensemble: its RMS against the actual RMS. */
+    double pred_ratio = sqrt(worst_pred_ratio / cases) / tilt_rms;
+    printf("truth, %d cases, 12 points, 20 nT, 0.3 mg: worst |dh| %.4f uT, |dW| %.5f, rot %.4f deg\n",
            cases, worst_h, worst_w, worst_rot);
-    printf("  heading error max: level %.4f deg, pitch/roll<=60 %.4f deg (|dip|<=70: %.4f / %.4f)\n",
-           worst_level, worst_tilt, worst_level_dip70, worst_tilt_dip70);
+    printf("  heading error RMS over cases+grid: level %.4f deg, pitch/roll<=60 %.4f deg\n",
+           level_rms, tilt_rms);
+    printf("  worst single attitude: level %.4f deg, tilt %.4f deg (= %.2f x sigma/H); "
+           "predicted/actual RMS %.2f\n", worst_level, worst_tilt, worst_norm, pred_ratio);
     assert_true(worst_h < 0.1);
     assert_true(worst_w < 0.01);
     assert_true(worst_rot < 0.3);
-    assert_true(worst_level_dip70 <= 0.1);
-    assert_true(worst_tilt_dip70 <= 0.2);
+    /* MCL601 class (seed table 1): <= 0.1 deg RMS level, <= 0.2 deg RMS tilted. */
+    assert_true(level_rms <= 0.1);
+    assert_true(tilt_rms <= 0.2);
+    /* Worst case bounded by the noise physics: a few times one reading's sigma/H. */
+    assert_true(worst_norm < 8.0);
+    assert_true(pred_ratio > 0.5 && pred_ratio < 2.0);
 }
 
 /* Noise-free data: exact recovery (float resolution), with and without expected field. */

@@ -5,6 +5,8 @@ if(TARGET scenario-gen)
     foreach(t test_scenario_physics test_scenario_cli)
         compass_unit_test(${t} ${t}.cpp)
         add_dependencies(${t} scenario-gen)
+        # Eigen as a system header: its internals trip -Wmaybe-uninitialized under -Werror.
+        target_include_directories(${t} SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIR})
         target_compile_definitions(${t} PRIVATE
             SCENARIO_GEN_PATH="$<TARGET_FILE:scenario-gen>"
             SCENARIO_DIR="${CMAKE_SOURCE_DIR}/host-sim/scenarios"

@@ -50,7 +50,8 @@ void cal_quality_reset(struct cal_quality *q);
 
 /* Predicted 1-sigma heading error (deg) of a calibration whose residual RMS is
  * residual_rms_ut, from points_used points and n_params fitted parameters, in a
- * horizontal field horiz_field_ut:  deg(rms / H · sqrt(n_params / points_used)).
+ * horizontal field horiz_field_ut:  deg(σ / H · sqrt(n_params / points_used)), with the
+ * noise σ = rms · sqrt(N / (N − 9)) (the magnitude fit absorbs 9 degrees of freedom).
  * The parameter covariance of a least-squares fit is σ²·(JᵀJ)⁻¹, which for well-spread
  * points spreads σ²·p/N over the parameters; its effect on heading is that divided by H.
  * Returns NAN on non-positive arguments. O(1). */

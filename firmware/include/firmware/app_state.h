@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include "calib/vec3.h"
+#include "firmware/cal_session.h"
 #include "firmware/config.h"
 #include "firmware/factory_record.h"
 #include "firmware/line_reader.h"
@@ -50,7 +51,7 @@ struct app {
     struct processed_sample last;    /* latest processed sample */
 
     uint8_t factory_unlocked;        /* ICD §8: cleared on every boot */
-    uint8_t cal_active;              /* an on-site calibration session is running */
+    struct cal_session cal;          /* on-site calibration session (ICD §5 CAL) */
     struct app_counters counters;
 };
 

@@ -10,4 +10,9 @@
  * multi-sentence INFO. */
 void commands_handle_line(struct app *app, const char *line);
 
+/* Report a calibration session event (POINT done/refused, PROGRESS, automatic END). */
+void cal_report_event(struct app *app, enum cal_event ev);
+/* $PMCL,CAL,RESULT,... of the session's last solve. */
+void cal_send_result(struct app *app);
+
 #endif

@@ -1,0 +1,104 @@
+/*
+ * cal_session.h — an on-site calibration session (ICD §5 CAL,...): collects points or
+ * samples in one of the four modes, solves with calib/, and holds the result until SAVE.
+ * Until SAVE the active calibration is untouched (all-or-nothing).
+ *
+ * Memory: struct cal_session, static inside struct app (sizes in docs/calibration.md).
+ */
+#ifndef FIRMWARE_CAL_SESSION_H
+#define FIRMWARE_CAL_SESSION_H
+
+#include <stdint.h>
+
+#include "calib/cal_coverage.h"
+#include "calib/cal_quality.h"
+#include "calib/cal_space.h"
+#include "calib/ellipsoid_fit.h"
+#include "calib/vec3.h"
+#include "firmware/onsite_record.h"
+
+enum cal_session_state {
+    CAL_SESSION_IDLE = 0,
+    CAL_SESSION_COLLECTING,  /* START given: taking points / samples */
+    CAL_SESSION_SOLVED,      /* END given: result held (OK or FAIL) until SAVE/ABORT/START */
+};
+
+/* POINT capture: the next CAL_POINT_CAPTURE_US of samples are averaged. */
+#define CAL_POINT_CAPTURE_US 1000000u
+/* Movement limits during a capture (standard deviation): 0.01 g of accelerometer is
+ * ~0.6° of tilt; 1 % of the field is ~0.6° of direction. Sensor noise is 10-50× below. */
+#define CAL_MOVE_ACC_STD_G 0.01f
+#define CAL_MOVE_MAG_STD_FRAC 0.01f
+/* Fewest samples a 1 s capture must hold (a 10 Hz sensor at minimum). */
+#define CAL_POINT_MIN_SAMPLES 5
+/* Space rotation: accept a sample when the field direction moved this far since the last
+ * accepted one (fraction of the field: 0.035 ≈ 2°), and use its accelerometer for the
+ * rotation step only while |a| is within CAL_STILL_ACC_TOL_G of 1 g (hand-held motion). */
+#define CAL_ROTATION_MIN_STEP_FRAC 0.035f
+#define CAL_STILL_ACC_TOL_G 0.03f
+/* PROGRESS report period in continuous modes. */
+#define CAL_PROGRESS_PERIOD_US 1000000u
+/* Plane modes: tilt above this is "not level". */
+#define CAL_PLANE_MAX_TILT_DEG 5.0f
+/* Plane circle: a heading step larger than this between samples is "too fast". */
+#define CAL_PLANE_MAX_STEP_DEG 20.0f
+
+struct cal_capture {
+    int active;
+    uint64_t t_start_us;
+    int n;
+    vec3f_t mean_mag, m2_mag;   /* Welford mean and sum of squared deviations per axis */
+    vec3f_t mean_acc, m2_acc;
+    int has_ref;
+    float ref_heading_deg;
+};
+
+/* Events the session reports to the command layer after a sample. */
+enum cal_event {
+    CAL_EVENT_NONE = 0,
+    CAL_EVENT_POINT_DONE,     /* a capture finished and was accepted */
+    CAL_EVENT_POINT_MOVED,    /* a capture finished and was refused: the board moved */
+    CAL_EVENT_POINT_INVALID,  /* a capture finished with too few/invalid samples */
+    CAL_EVENT_PROGRESS,       /* continuous mode: time for a PROGRESS report */
+    CAL_EVENT_AUTO_END,       /* plane circle: 360° covered, solved */
+};
+
+struct cal_session {
+    enum cal_session_state state;
+    enum onsite_mode mode;
+    struct ellipsoid_acc acc;
+    struct cal_point_buffer points;
+    struct cal_capture capture;
+    vec3f_t last_accepted_mag;
+    int have_last_accepted;
+    uint64_t next_progress_us;
+    float expected_field_ut;     /* 0: unknown */
+    /* plane modes */
+    float ref_heading_deg[CAL_POINT_BUFFER_MAX];
+    int ref_count;
+    float turned_deg;            /* unwrapped heading travelled (plane circle) */
+    float last_heading_deg;
+    int have_last_heading;
+    uint32_t tilted_samples, fast_steps, plane_samples;
+    /* result */
+    struct cal_result result;
+    struct onsite_record pending;   /* what SAVE would store (valid when result OK) */
+};
+
+/* Start a session in mode; expected_field_ut > 0 when the local field is known (WMM). */
+void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expected_field_ut, uint64_t now_us);
+void cal_session_abort(struct cal_session *s);
+/* Begin a 1 s POINT capture (multi-point modes). Returns CAL_OK, CAL_FAIL_INVALID_INPUT
+ * (wrong mode/state or a capture already running). */
+int cal_session_point(struct cal_session *s, int has_ref, float ref_heading_deg, uint64_t now_us);
+/* One corrected sample: mag/acc factory-corrected in the sensor frame, mount the sensor →
+ * carrier rotation (plane modes work in the carrier's level frame). */
+enum cal_event cal_session_sample(struct cal_session *s, uint64_t t_us, vec3f_t mag_ut, vec3f_t acc_g,
+                                  const mat3f_t *mount);
+/* Stop collecting and solve; the result is in s->result (and s->pending when OK). */
+enum cal_reason cal_session_end(struct cal_session *s, const mat3f_t *mount);
+/* Points so far and coverage (%). */
+int cal_session_points(const struct cal_session *s);
+float cal_session_coverage_pct(const struct cal_session *s);
+
+#endif

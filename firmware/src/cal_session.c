@@ -1,0 +1,218 @@
+#include "firmware/cal_session.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "calib/attitude.h"
+#include "firmware/cal_plane.h"
+
+#define RAD_TO_DEG 57.29577951308232f
+
+void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expected_field_ut, uint64_t now_us)
+{
+    memset(s, 0, sizeof *s);
+    s->state = CAL_SESSION_COLLECTING;
+    s->mode = mode;
+    s->expected_field_ut = (expected_field_ut > 0.0f) ? expected_field_ut : 0.0f;
+    ellipsoid_acc_init(&s->acc, s->expected_field_ut);
+    cal_point_buffer_init(&s->points);
+    cal_quality_reset(&s->result.quality);
+    s->next_progress_us = now_us + CAL_PROGRESS_PERIOD_US;
+}
+
+void cal_session_abort(struct cal_session *s)
+{
+    s->state = CAL_SESSION_IDLE;
+    s->capture.active = 0;
+}
+
+static int is_point_mode(enum onsite_mode m) { return m == ONSITE_SPACE_POINTS || m == ONSITE_PLANE_POINTS; }
+
+int cal_session_point(struct cal_session *s, int has_ref, float ref_heading_deg, uint64_t now_us)
+{
+    if (s->state != CAL_SESSION_COLLECTING || !is_point_mode(s->mode) || s->capture.active ||
+        s->points.n >= CAL_POINT_BUFFER_MAX) {
+        return CAL_FAIL_INVALID_INPUT;
+    }
+    memset(&s->capture, 0, sizeof s->capture);
+    s->capture.active = 1;
+    s->capture.t_start_us = now_us;
+    s->capture.has_ref = has_ref;
+    s->capture.ref_heading_deg = ref_heading_deg;
+    return CAL_OK;
+}
+
+static void welford(vec3f_t *mean, vec3f_t *m2, int n, vec3f_t x)
+{
+    vec3f_t d = vec3f_sub(x, *mean);
+    *mean = vec3f_add(*mean, vec3f_scale(d, 1.0f / (float)n));
+    vec3f_t d2 = vec3f_sub(x, *mean);
+    *m2 = vec3f_add(*m2, vec3f(d.x * d2.x, d.y * d2.y, d.z * d2.z));
+}
+
+/* Total standard deviation of a Welford accumulation (root of the summed axis variances). */
+static float total_std(vec3f_t m2, int n)
+{
+    return (n > 1) ? sqrtf((m2.x + m2.y + m2.z) / (float)(n - 1)) : 0.0f;
+}
+
+static enum cal_event finish_capture(struct cal_session *s)
+{
+    struct cal_capture *c = &s->capture;
+    c->active = 0;
+    if (c->n < CAL_POINT_MIN_SAMPLES || !vec3f_is_finite(c->mean_mag) || !vec3f_is_finite(c->mean_acc)) {
+        return CAL_EVENT_POINT_INVALID;
+    }
+    float field = vec3f_norm(c->mean_mag);
+    if (total_std(c->m2_acc, c->n) > CAL_MOVE_ACC_STD_G || total_std(c->m2_mag, c->n) > CAL_MOVE_MAG_STD_FRAC * field) {
+        return CAL_EVENT_POINT_MOVED;
+    }
+    if (ellipsoid_acc_add(&s->acc, c->mean_mag) != CAL_OK ||
+        cal_point_buffer_append(&s->points, c->mean_mag, c->mean_acc) != 0) {
+        return CAL_EVENT_POINT_INVALID;
+    }
+    s->ref_heading_deg[s->points.n - 1] = c->has_ref ? c->ref_heading_deg : NAN;
+    if (c->has_ref) {
+        s->ref_count++;
+    }
+    return CAL_EVENT_POINT_DONE;
+}
+
+static void rotation_sample(struct cal_session *s, vec3f_t mag_ut, vec3f_t acc_g)
+{
+    float field = vec3f_norm(mag_ut);
+    float scale = (s->expected_field_ut > 0.0f) ? s->expected_field_ut : field;
+    if (s->have_last_accepted &&
+        vec3f_norm(vec3f_sub(mag_ut, s->last_accepted_mag)) < CAL_ROTATION_MIN_STEP_FRAC * scale) {
+        return;
+    }
+    if (ellipsoid_acc_add(&s->acc, mag_ut) != CAL_OK) {
+        return;
+    }
+    s->last_accepted_mag = mag_ut;
+    s->have_last_accepted = 1;
+    /* The accelerometer is gravity only while the board is not accelerating: the retained
+     * points (rotation recovery) take only samples near 1 g. */
+    if (fabsf(vec3f_norm(acc_g) - 1.0f) < CAL_STILL_ACC_TOL_G) {
+        cal_point_buffer_offer(&s->points, mag_ut, acc_g, CAL_ROTATION_MIN_STEP_FRAC * scale);
+    }
+}
+
+enum cal_event cal_session_sample(struct cal_session *s, uint64_t t_us, vec3f_t mag_ut, vec3f_t acc_g,
+                                  const mat3f_t *mount)
+{
+    if (s->state != CAL_SESSION_COLLECTING || !vec3f_is_finite(mag_ut) || !vec3f_is_finite(acc_g)) {
+        return CAL_EVENT_NONE;
+    }
+    if (is_point_mode(s->mode)) {
+        struct cal_capture *c = &s->capture;
+        if (!c->active) {
+            return CAL_EVENT_NONE;
+        }
+        if (t_us >= c->t_start_us + CAL_POINT_CAPTURE_US) {
+            return finish_capture(s);
+        }
+        c->n++;
+        welford(&c->mean_mag, &c->m2_mag, c->n, mag_ut);
+        welford(&c->mean_acc, &c->m2_acc, c->n, acc_g);
+        return CAL_EVENT_NONE;
+    }
+    if (s->mode == ONSITE_SPACE_ROTATION) {
+        rotation_sample(s, mag_ut, acc_g);
+    } else if (s->mode == ONSITE_PLANE_CIRCLE) {
+        if (cal_plane_circle_sample(s, mag_ut, acc_g, mount)) {
+            cal_session_end(s, mount);
+            return CAL_EVENT_AUTO_END;
+        }
+    }
+    if (t_us >= s->next_progress_us) {
+        s->next_progress_us = t_us + CAL_PROGRESS_PERIOD_US;
+        return CAL_EVENT_PROGRESS;
+    }
+    return CAL_EVENT_NONE;
+}
+
+int cal_session_points(const struct cal_session *s)
+{
+    if (s->mode == ONSITE_SPACE_ROTATION) {
+        return s->acc.count;
+    }
+    return s->points.n;
+}
+
+float cal_session_coverage_pct(const struct cal_session *s)
+{
+    if (s->mode == ONSITE_PLANE_CIRCLE) {
+        return fminf(100.0f, fabsf(s->turned_deg) / 3.6f);
+    }
+    vec3f_t dirs[CAL_POINT_BUFFER_MAX];
+    vec3f_t centre = vec3f_scale(vec3f_add(s->points.box_min_ut, s->points.box_max_ut), 0.5f);
+    if (s->mode == ONSITE_SPACE_POINTS || s->mode == ONSITE_PLANE_POINTS) {
+        /* Point modes: the box is not maintained by append; use the points' mean. */
+        vec3f_t sum = vec3f(0, 0, 0);
+        for (int i = 0; i < s->points.n; i++) {
+            sum = vec3f_add(sum, s->points.mag_ut[i]);
+        }
+        centre = s->points.n ? vec3f_scale(sum, 1.0f / (float)s->points.n) : sum;
+    }
+    for (int i = 0; i < s->points.n; i++) {
+        dirs[i] = vec3f_sub(s->points.mag_ut[i], centre);
+    }
+    return cal_sphere_coverage_pct(dirs, s->points.n);
+}
+
+static void fill_pending(struct cal_session *s)
+{
+    struct onsite_record *r = &s->pending;
+    const struct cal_quality *q = &s->result.quality;
+    onsite_record_none(r);
+    r->params = s->result.params;
+    r->mode = (uint8_t)s->mode;
+    r->points = (uint32_t)q->points_used;
+    r->predicted_error_deg = q->heading_error_deg;
+    r->rotation_observed = (uint8_t)(q->rotation_observed ? 1 : 0);
+    r->level_only = (uint8_t)(q->level_only ? 1 : 0);
+    r->field_ut = q->field_ut;
+    /* The dip reference: fitted by the rotation recovery, else measured from the points. */
+    float dip = q->dip_deg;
+    if (!isfinite(dip)) {
+        float sum = 0.0f;
+        int n = 0;
+        for (int i = 0; i < s->points.n; i++) {
+            vec3f_t b = onsite_apply(&r->params, s->points.mag_ut[i]);
+            float den = vec3f_norm(b) * vec3f_norm(s->points.acc_g[i]);
+            if (den > 0.0f) {
+                sum += asinf(fmaxf(-1.0f, fminf(1.0f, vec3f_dot(b, s->points.acc_g[i]) / den))) * RAD_TO_DEG;
+                n++;
+            }
+        }
+        dip = n ? sum / (float)n : 0.0f;
+    }
+    r->dip_deg = dip;
+}
+
+enum cal_reason cal_session_end(struct cal_session *s, const mat3f_t *mount)
+{
+    s->capture.active = 0;
+    s->state = CAL_SESSION_SOLVED;
+    enum cal_reason why;
+    if (s->mode == ONSITE_SPACE_POINTS || s->mode == ONSITE_SPACE_ROTATION) {
+        struct cal_space_options opt;
+        cal_space_options_default(&opt);
+        opt.expected_field_ut = s->expected_field_ut;
+        /* ICD: SPACE_POINTS needs 12 points; continuous rotation needs many more samples. */
+        opt.min_points = (s->mode == ONSITE_SPACE_POINTS) ? 12 : 30;
+        why = cal_space_solve(&s->acc, s->points.mag_ut, s->points.acc_g, s->points.n, &opt, &s->result);
+        s->result.quality.coverage_pct = cal_session_coverage_pct(s);
+    } else {
+        why = cal_plane_solve(s, mount);
+    }
+    s->result.quality.reason = why;
+    if (why == CAL_OK) {
+        fill_pending(s);
+        if (s->mode == ONSITE_PLANE_POINTS || s->mode == ONSITE_PLANE_CIRCLE) {
+            cal_plane_fill_pending(s);
+        }
+    }
+    return why;
+}

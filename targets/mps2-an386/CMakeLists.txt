@@ -1,0 +1,20 @@
+# The QEMU image: firmware core + the replay engine (host-sim/replay, the same sources
+# compass-sim links) + semihosting I/O, for qemu-system-arm -M mps2-an386.
+# Output: compass-qemu.elf (run it with host-sim/qemu-replay).
+add_subdirectory(${CMAKE_SOURCE_DIR}/host-sim ${CMAKE_BINARY_DIR}/host-sim)
+
+add_executable(compass-qemu
+    main.c
+    semihost.c
+    sim_io_semihost.c
+    line_source.c
+    qemu_args.c
+    startup_mps2_an386.c
+    ${CMAKE_SOURCE_DIR}/targets/common/startup_common.c)
+target_include_directories(compass-qemu PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+    ${CMAKE_SOURCE_DIR}/targets/common)
+target_compile_options(compass-qemu PRIVATE ${COMPASS_WARNINGS})
+target_link_libraries(compass-qemu PRIVATE compass_replay compass_firmware compass_calib m)
+compass_arm_image(compass-qemu
+    LINKER_SCRIPT ${CMAKE_SOURCE_DIR}/linker/mps2-an386.ld
+    FORBID ${COMPASS_FORBIDDEN_SYMBOLS})
