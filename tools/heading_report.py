@@ -152,7 +152,7 @@ def main():
             print(a.title)
         print(f"{'reference':>10} {'pitch':>7} {'roll':>8} {'output':>8} {'error':>7} {'tilt err':>8}")
         for ref, p, r, o, e, te in rows:
-            print(f"{ref:10.2f} {p:7.2f} {r:8.2f} {o:8.2f} {e:7.2f} {te:8.3f}")
+            print(f"{ref:10.2f} {p:7.2f} {r:8.2f} {round(o, 2) % 360.0:8.2f} {e:7.2f} {te:8.3f}")
         print(f"heading error: max {hmax:.3f} deg, RMS {hrms:.3f} deg over {len(herrs)} "
               f"{'outputs' if a.per_output else 'holds'}; pitch/roll error max {tmax:.3f} deg")
     if a.json:

@@ -1,4 +1,12 @@
-/* FACTORY commands (ICD §8): the protected factory area behind an unlock code. */
+/* FACTORY commands (ICD §8): the protected factory area behind an unlock code.
+ *
+ * Besides the ICD's words, FACTORY,SET|GET,<param>,<x>,<y>,<z> write and read the factory
+ * parameters directly (a fixture or host tool that solved them elsewhere uploads them):
+ * MAG_GAIN, MAG_OFFSET (µT), MAG_NONORTH (deg: θ1 θ2 θ3 of eq. 4), MAG_ALIGN (deg: α β γ,
+ * mag_to_acc = Rz(γ)·Ry(β)·Rx(α)), ACC_GAIN, ACC_OFFSET (g), ACC_NONORTH (deg: θ4 θ5 θ6).
+ * SET applies at once and is kept by FACTORY,SAVE; a set that would make the parameters
+ * implausible is refused and changes nothing. */
+#include <math.h>
 #include <string.h>
 
 #include "firmware/command_args.h"
@@ -29,6 +37,113 @@ static void factory_save(struct app *app, struct args *a)
     }
     app->factory_status = PARAM_LOADED;
     ack_echo(app, a);
+}
+
+#define DEG_TO_RAD 0.017453292519943295f
+#define RAD_TO_DEG 57.29577951308232f
+
+enum factory_param { FP_MAG_GAIN, FP_MAG_OFFSET, FP_MAG_NONORTH, FP_MAG_ALIGN, FP_ACC_GAIN, FP_ACC_OFFSET,
+                     FP_ACC_NONORTH, FP_COUNT };
+static const char *const factory_param_names[FP_COUNT] = {"MAG_GAIN", "MAG_OFFSET", "MAG_NONORTH", "MAG_ALIGN",
+                                                          "ACC_GAIN", "ACC_OFFSET", "ACC_NONORTH"};
+
+static mat3f_t rotation_zyx(vec3f_t deg)
+{
+    float ca = cosf(deg.x * DEG_TO_RAD), sa = sinf(deg.x * DEG_TO_RAD);
+    float cb = cosf(deg.y * DEG_TO_RAD), sb = sinf(deg.y * DEG_TO_RAD);
+    float cg = cosf(deg.z * DEG_TO_RAD), sg = sinf(deg.z * DEG_TO_RAD);
+    mat3f_t rz = {{{cg, -sg, 0.0f}, {sg, cg, 0.0f}, {0.0f, 0.0f, 1.0f}}};
+    mat3f_t ry = {{{cb, 0.0f, sb}, {0.0f, 1.0f, 0.0f}, {-sb, 0.0f, cb}}};
+    mat3f_t rx = {{{1.0f, 0.0f, 0.0f}, {0.0f, ca, -sa}, {0.0f, sa, ca}}};
+    mat3f_t zy = mat3f_mul(&rz, &ry);
+    return mat3f_mul(&zy, &rx);
+}
+
+/* Angles (α, β, γ) of R = Rz(γ)·Ry(β)·Rx(α), for GET. */
+static vec3f_t rotation_zyx_angles(const mat3f_t *r)
+{
+    float beta = asinf(fmaxf(-1.0f, fminf(1.0f, -r->m[2][0])));
+    return vec3f(atan2f(r->m[2][1], r->m[2][2]) * RAD_TO_DEG, beta * RAD_TO_DEG,
+                 atan2f(r->m[1][0], r->m[0][0]) * RAD_TO_DEG);
+}
+
+static vec3f_t *param_vector(struct factory_params *p, enum factory_param which)
+{
+    switch (which) {
+    case FP_MAG_GAIN: return &p->mag.gain;
+    case FP_MAG_OFFSET: return &p->mag.offset;
+    case FP_MAG_NONORTH: return &p->mag.nonorth_rad;
+    case FP_ACC_GAIN: return &p->acc.gain;
+    case FP_ACC_OFFSET: return &p->acc.offset;
+    case FP_ACC_NONORTH: return &p->acc.nonorth_rad;
+    default: return NULL;
+    }
+}
+
+static int find_param(const struct args *a, int i)
+{
+    for (int k = 0; k < FP_COUNT; k++) {
+        if (arg_is(a, i, factory_param_names[k])) {
+            return k;
+        }
+    }
+    return -1;
+}
+
+static void factory_set(struct app *app, struct args *a)
+{
+    int which = find_param(a, 1);
+    vec3f_t v;
+    if (argc_left(a) != 5 || which < 0 || !arg_float(a, 2, &v.x) || !arg_float(a, 3, &v.y) ||
+        !arg_float(a, 4, &v.z)) {
+        reply_error(app, ERR_BAD_ARG, "SET_PARAM_X_Y_Z");
+        return;
+    }
+    struct factory_params p = app->factory.params;
+    if (which == FP_MAG_ALIGN) {
+        p.mag_to_acc = rotation_zyx(v);
+    } else if (which == FP_MAG_NONORTH || which == FP_ACC_NONORTH) {
+        *param_vector(&p, (enum factory_param)which) = vec3f_scale(v, DEG_TO_RAD);
+    } else {
+        *param_vector(&p, (enum factory_param)which) = v;
+    }
+    if (!factory_params_valid(&p)) {
+        reply_error(app, ERR_BAD_ARG, "FACTORY_PARAMS_IMPLAUSIBLE");
+        return;
+    }
+    app->factory.params = p;
+    ack_echo(app, a);
+}
+
+static void factory_get(struct app *app, struct args *a)
+{
+    int which = find_param(a, 1);
+    if (argc_left(a) != 2 || which < 0) {
+        reply_error(app, ERR_BAD_ARG, "GET_PARAM");
+        return;
+    }
+    struct factory_params *p = &app->factory.params;
+    vec3f_t v;
+    int decimals = 6;
+    if (which == FP_MAG_ALIGN) {
+        v = rotation_zyx_angles(&p->mag_to_acc);
+        decimals = 4;
+    } else if (which == FP_MAG_NONORTH || which == FP_ACC_NONORTH) {
+        v = vec3f_scale(*param_vector(p, (enum factory_param)which), RAD_TO_DEG);
+        decimals = 4;
+    } else {
+        v = *param_vector(p, (enum factory_param)which);
+        decimals = (which == FP_MAG_OFFSET) ? 4 : 6;
+    }
+    struct reply r;
+    reply_begin(&r, "ACK");
+    reply_field(&r, "FACTORY");
+    reply_field(&r, "GET");
+    reply_field(&r, factory_param_names[which]);
+    reply_field_fixed(&r, v.x, decimals);
+    reply_field_fixed(&r, v.y, decimals);
+    reply_field_fixed(&r, v.z, decimals);
+    reply_send(app, &r);
 }
 
 void commands_factory(struct app *app, struct args *a)
@@ -68,6 +183,10 @@ void commands_factory(struct app *app, struct args *a)
         ack_echo(app, a);
     } else if (arg_is(a, 0, "SAVE") && argc_left(a) == 1) {
         factory_save(app, a);
+    } else if (arg_is(a, 0, "SET")) {
+        factory_set(app, a);
+    } else if (arg_is(a, 0, "GET")) {
+        factory_get(app, a);
     } else if (arg_is(a, 0, "START") || arg_is(a, 0, "POINT") || arg_is(a, 0, "END")) {
         /* The factory solve is its own issue; until it lands the command says so. */
         reply_error(app, ERR_STATE, "FACTORY_SOLVE_NOT_IN_THIS_BUILD");

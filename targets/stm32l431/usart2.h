@@ -33,8 +33,8 @@ int usart2_write(const uint8_t *buf, size_t len);
 /* Changes the line speed once everything queued before the call has left the shift
  * register (the ISR switches on transmission complete), so a reply announcing the new
  * rate still goes out at the old one. Non-blocking. Returns 0 (HAL_OK), or -22
- * (HAL_EINVAL) for a rate this clock cannot make within 1 % (about 1200..500000 baud at
- * 16 MHz, oversampling by 16). */
+ * (HAL_EINVAL) for a rate this clock cannot make within 1 % (245..1000000 baud at 16 MHz,
+ * oversampling by 16; every standard rate 1200..921600 but 921600 itself passes). */
 int usart2_set_baud(uint32_t baud);
 
 struct usart2_stats usart2_get_stats(void);

@@ -7,3 +7,4 @@ compass_unit_test(test_calib_vs_eigen test_vs_eigen.cpp eigen_reference.cpp ${CA
 # Eigen's own headers trip GCC 12's -Wmaybe-uninitialized under -Werror (not our code).
 set_source_files_properties(test_vs_eigen.cpp eigen_reference.cpp PROPERTIES
     COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+compass_unit_test(test_calib_plane test_plane.c ${CALFIT_SUPPORT})

@@ -4,7 +4,6 @@
 #include "scenario_test_support.h"
 
 #include <dirent.h>
-#include <iostream>
 
 using sgt::Csv;
 using sgt::expect_near;
@@ -208,13 +207,6 @@ void timing_truth_and_hold_list_agree(void **state)
     }
 }
 
-Eigen::Matrix3d q_dbg(const Eigen::VectorXd &b)
-{
-    Eigen::Matrix3d q;
-    q << b(0), b(3) / 2, b(4) / 2, b(3) / 2, b(1), b(5) / 2, b(4) / 2, b(5) / 2, b(2);
-    return q;
-}
-
 // Uncorrected seed-style heading (eqs. 1-3) of the mean of a hold's samples.
 double hold_heading(const Csv &log, double t0, double t1, const Eigen::Matrix3d &a, const Eigen::Vector3d &c)
 {
@@ -266,10 +258,11 @@ void example_has_twelve_deg_uncorrected_error(void **state)
     assert_true(max_raw > 11.0 && max_raw < 13.0);
     assert_true(max_fixed < 0.05);
 
-    // The 12 calibration holds determine the seed's eq. 10 model: a least-squares fit of
-    // the 10 coefficients to the hold means recovers A^T A and the hard iron.
+    // The 12 calibration holds determine the seed's eq. 10 quadric: the hold means (in
+    // units of F) have a one-dimensional null space in the 10-column design matrix (eq. 10
+    // is homogeneous up to the field scale), and that null vector gives A^T A and h.
+    const double f_ut = 49.8;
     Eigen::MatrixXd design(12, 10);
-    Eigen::VectorXd rhs = Eigen::VectorXd::Constant(12, 49.8 * 49.8);
     for (int h = 0; h < 12; ++h) {
         Eigen::Vector3d m = Eigen::Vector3d::Zero();
         int n = 0;
@@ -280,23 +273,36 @@ void example_has_twelve_deg_uncorrected_error(void **state)
                 ++n;
             }
         }
-        m /= n;
+        m /= n * f_ut;
         design.row(h) << m(0) * m(0), m(1) * m(1), m(2) * m(2), m(0) * m(1), m(0) * m(2), m(1) * m(2), m(0),
             m(1), m(2), 1.0;
     }
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(design, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    const Eigen::VectorXd b = svd.solve(rhs);
-    std::cout << "sv " << svd.singularValues().transpose() << "\n";
-    Eigen::Matrix3d ata = a.transpose() * a;
-    std::cout << "q\n" << q_dbg(b) << "\nata\n" << ata << "\n";
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(design, Eigen::ComputeFullV);
+    const Eigen::VectorXd sv = svd.singularValues();
+    const Eigen::VectorXd v = svd.matrixV().col(9);
     Eigen::Matrix3d q;
-    q << b(0), b(3) / 2, b(4) / 2, b(3) / 2, b(1), b(5) / 2, b(4) / 2, b(5) / 2, b(2);
-    const Eigen::Vector3d centre = -0.5 * q.inverse() * Eigen::Vector3d(b(6), b(7), b(8));
+    q << v(0), v(3) / 2, v(4) / 2, v(3) / 2, v(1), v(5) / 2, v(4) / 2, v(5) / 2, v(2);
+    const Eigen::Vector3d centre = -0.5 * q.inverse() * Eigen::Vector3d(v(6), v(7), v(8));
+    q /= centre.dot(q * centre) - v(9);   // (m - h)^T Q (m - h) = 1 in units of F
     const Eigen::Vector3d hard(-7.4, -1.5, 4.0);
-    print_message("example: 12-point fit hard iron error %.3f uT, A^T A error %.2e\n", (centre - hard).norm(),
-                  (q - a.transpose() * a).norm());
-    assert_true((centre - hard).norm() < 0.3);
-    assert_true((q - a.transpose() * a).norm() < 0.01);
+    print_message("example: 12-point eq. 10 fit: conditioning %.3g, hard iron error %.3f uT, "
+                  "A^T A error %.2e\n", sv(8) / sv(0), (centre * f_ut - hard).norm(), (q - a.transpose() * a).norm());
+    assert_true(sv(8) / sv(0) > 0.01);
+    assert_true((centre * f_ut - hard).norm() < 0.1);
+    assert_true((q - a.transpose() * a).norm() < 0.005);
+
+    // With the symmetric square root of the fitted A^T A (the paper's method, no truth
+    // used) the sweeps read within the noise: the example is solvable to Table 6 accuracy.
+    const Eigen::Matrix3d w = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(q).operatorSqrt();
+    const Eigen::Vector3d wc = -w * (centre * f_ut);
+    double max_fit = 0.0;
+    for (size_t h = 12; h < 36; ++h) {
+        const double ref = holds.at(h, "heading_mag_deg");
+        const double err = sgt::wrap180(ref - hold_heading(log, holds.at(h, "t_start_s"), holds.at(h, "t_end_s"), w, wc));
+        max_fit = std::max(max_fit, std::fabs(err));
+    }
+    print_message("example: heading error after the 12-point fit %.3f deg (max over both sweeps)\n", max_fit);
+    assert_true(max_fit < 0.1);
 }
 
 void bundled_scenarios_generate_small_logs(void **state)

@@ -1,0 +1,32 @@
+# ICD §7: the firmware built for Cortex-M4F and run on QEMU (host-sim/qemu-replay) must
+# agree with compass-sim on the same inputs. Needs the qemu preset built first:
+#   cmake --preset qemu && cmake --build --preset qemu
+# and is registered only when qemu-system-arm and that image exist at configure time.
+set(COMPASS_QEMU_ELF "${CMAKE_SOURCE_DIR}/build/qemu/targets/mps2-an386/compass-qemu.elf"
+    CACHE FILEPATH "QEMU image (compass-qemu.elf) for the qemu-replay comparison test")
+find_program(QEMU_SYSTEM_ARM qemu-system-arm)
+find_package(Python3 COMPONENTS Interpreter)
+
+if(NOT QEMU_SYSTEM_ARM OR NOT Python3_Interpreter_FOUND)
+    message(STATUS "qemu-replay test not registered: qemu-system-arm or python3 not found")
+elseif(NOT EXISTS "${COMPASS_QEMU_ELF}")
+    message(STATUS "qemu-replay test not registered: no ${COMPASS_QEMU_ELF} "
+        "(build the qemu preset first, then re-configure)")
+else()
+    set(scenario_args "")
+    if(TARGET scenario-gen)
+        set(scenario_args --scenario-gen $<TARGET_FILE:scenario-gen>
+            --scenario ${CMAKE_SOURCE_DIR}/host-sim/scenarios/handheld_wobble.scn)
+    endif()
+    add_test(NAME qemu_replay_matches_compass_sim
+        COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_replays.py
+            --compass-sim $<TARGET_FILE:compass-sim>
+            --qemu-replay ${CMAKE_SOURCE_DIR}/host-sim/qemu-replay
+            --elf ${COMPASS_QEMU_ELF}
+            --data-dir ${CMAKE_CURRENT_SOURCE_DIR}
+            --work-dir ${CMAKE_CURRENT_BINARY_DIR}/work
+            ${scenario_args})
+    set_tests_properties(qemu_replay_matches_compass_sim PROPERTIES
+        SKIP_RETURN_CODE 77 TIMEOUT 600
+        ENVIRONMENT "QEMU_SYSTEM_ARM=${QEMU_SYSTEM_ARM}")
+endif()

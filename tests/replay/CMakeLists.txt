@@ -1,0 +1,52 @@
+# Replay tests: scenario-gen writes a log + truth from the physical model, compass-sim replays
+# it through the firmware with serial commands, replay_case.py checks the wire and the
+# attitude at static holds. Limits are the acceptance numbers of issues 2 and 3.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(SCN ${CMAKE_CURRENT_SOURCE_DIR}/scenarios)
+set(SCN_SHARED ${CMAKE_SOURCE_DIR}/host-sim/scenarios)
+
+function(replay_test name)
+    add_test(NAME ${name}
+        COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/replay_case.py
+                --sim $<TARGET_FILE:compass-sim> --gen $<TARGET_FILE:scenario-gen> ${ARGN})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+endfunction()
+
+# Issue 2: perfect sensors, 20 nT / 0.2 mg noise: hold means within 0.03 deg heading,
+# 0.015 deg pitch/roll, level and at pitch/roll to ±60.
+replay_test(replay_accuracy_grid --scenario ${SCN}/accuracy_grid.scn --max-heading 0.03 --max-tilt 0.015)
+
+# Issue 2: all 24 mountings, output in the carrier frame.
+set(AXES "+X;-X;+Y;-Y;+Z;-Z")
+set(index 0)
+foreach(sx ${AXES})
+    foreach(sy ${AXES})
+        string(SUBSTRING ${sx} 1 1 ax)
+        string(SUBSTRING ${sy} 1 1 ay)
+        if(NOT ax STREQUAL ay)
+            replay_test(replay_mount_${index} --scenario ${SCN}/mount_check.scn --set mount=${sx},${sy}
+                --cmd "$PMCL,SET,MOUNT,${sx},${sy}" --max-heading 0.03 --max-tilt 0.015)
+            math(EXPR index "${index} + 1")
+        endif()
+    endforeach()
+endforeach()
+
+# Issue 2: factory errors (gains ±5 %, offsets ±2 µT / ±30 mg, non-orthogonality ±1°),
+# corrected with the true parameters uploaded through FACTORY,SET.
+replay_test(replay_factory_errors --scenario ${SCN_SHARED}/factory_errors.scn
+    --cmd "$PMCL,FACTORY,UNLOCK,MCL601"
+    --cmd "$PMCL,FACTORY,SET,MAG_GAIN,1.05,0.95,1.02"
+    --cmd "$PMCL,FACTORY,SET,MAG_OFFSET,2.0,-2.0,1.0"
+    --cmd "$PMCL,FACTORY,SET,MAG_NONORTH,1.0,-0.5,0.8"
+    --cmd "$PMCL,FACTORY,SET,MAG_ALIGN,0.5,-0.3,1.2"
+    --cmd "$PMCL,FACTORY,SET,ACC_GAIN,0.98,1.03,1.01"
+    --cmd "$PMCL,FACTORY,SET,ACC_OFFSET,0.01,-0.02,0.015"
+    --cmd "$PMCL,FACTORY,SET,ACC_NONORTH,0.3,-0.4,0.2"
+    --max-heading 0.03 --max-tilt 0.015)
+# ... and without the factory correction the same log is measurably wrong (the test above
+# is not passing by accident).
+add_test(NAME replay_factory_errors_uncorrected_fails
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/replay_case.py
+            --sim $<TARGET_FILE:compass-sim> --gen $<TARGET_FILE:scenario-gen>
+            --scenario ${SCN_SHARED}/factory_errors.scn --max-heading 0.3)
+set_tests_properties(replay_factory_errors_uncorrected_fails PROPERTIES WILL_FAIL TRUE)

@@ -1,0 +1,177 @@
+#!/usr/bin/env python3
+"""One replay test: generate a scenario, drive compass-sim through the serial commands,
+check every sentence on the wire, and compare the attitude at static holds with the truth.
+
+    replay_case.py --sim SIM --gen GEN --scenario SCN [options]
+
+Options mirror what an operator does: --cmd sends a command before the data; --cal MODE
+with --cal-points/--cal-first runs an on-site calibration on those holds (CAL,POINT per
+hold; continuous modes START before --cal-first and END after --cal-last); --expect sets the
+CAL,RESULT that must come back (OK, or FAIL:<REASON>); --eval-from selects the holds the
+accuracy limits apply to.
+"""
+import argparse
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TOOLS = os.path.join(HERE, "..", "..", "tools")
+
+
+def checksum_ok(sentence):
+    body, cs = sentence[1:].rsplit("*", 1)
+    x = 0
+    for ch in body:
+        x ^= ord(ch)
+    return f"{x:02X}" == cs
+
+
+def check_wire(path):
+    """Every output line is a well-formed sentence: $...*hh, CR LF, at most 82 chars."""
+    raw = open(path, "rb").read()
+    problems = []
+    for i, line in enumerate(raw.split(b"\n")[:-1]):
+        text = line.decode("ascii", errors="replace")
+        stamp, _, sentence = text.partition(" ")
+        if not sentence.endswith("\r"):
+            problems.append(f"line {i + 1}: no CR LF")
+            continue
+        sentence = sentence[:-1]
+        if len(sentence) + 2 > 82 or not sentence.startswith("$") or "*" not in sentence:
+            problems.append(f"line {i + 1}: malformed {sentence!r}")
+        elif not checksum_ok(sentence):
+            problems.append(f"line {i + 1}: bad checksum {sentence!r}")
+        if "nan" in sentence.lower() or "inf" in sentence.lower():
+            problems.append(f"line {i + 1}: non-number {sentence!r}")
+    return problems
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--sim", required=True)
+    ap.add_argument("--gen", required=True)
+    ap.add_argument("--scenario", required=True)
+    ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--line", action="append", default=[])
+    ap.add_argument("--seed")
+    ap.add_argument("--cmd", action="append", default=[], help="command sent before the data")
+    ap.add_argument("--cal", help="calibration mode")
+    ap.add_argument("--cal-first", type=int, default=0)
+    ap.add_argument("--cal-points", type=int, default=12)
+    ap.add_argument("--cal-last", type=int, help="continuous modes: END after this hold")
+    ap.add_argument("--cal-ref", action="store_true")
+    ap.add_argument("--no-end", action="store_true", help="continuous modes: no END (auto end)")
+    ap.add_argument("--expect", default="OK")
+    ap.add_argument("--expect-reply", action="append", default=[],
+                    help="a substring that must appear in some output line")
+    ap.add_argument("--eval-from", type=int, default=0, help="first hold index evaluated")
+    ap.add_argument("--max-heading", type=float)
+    ap.add_argument("--max-tilt", type=float)
+    ap.add_argument("--per-output", action="store_true")
+    ap.add_argument("--true-heading", action="store_true")
+    ap.add_argument("--keep", help="directory to keep the files in")
+    a = ap.parse_args()
+
+    tmp = a.keep or tempfile.mkdtemp()
+    os.makedirs(tmp, exist_ok=True)
+    log, truth, holds_csv = (os.path.join(tmp, n) for n in ("log.csv", "truth.csv", "holds.csv"))
+    cmd = [a.gen, a.scenario, "--log", log, "--truth", truth, "--holds", holds_csv]
+    for s in a.set:
+        cmd += ["--set", s]
+    for l in a.line:
+        cmd += ["--line", l]
+    if a.seed:
+        cmd += ["--seed", a.seed]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    holds = list(csv.DictReader(open(holds_csv)))
+    with open(log) as f:
+        t0 = next(float(l.split(",")[0]) for l in f if l[0].isdigit() or l[0] == "-")
+
+    script = os.path.join(tmp, "script.txt")
+    with open(script, "w") as f:
+        for c in a.cmd:
+            f.write(f"{t0 - 0.5:.3f} {c}\n")
+        if a.cal:
+            sel = holds[a.cal_first:a.cal_first + a.cal_points]
+            start = float(sel[0]["t_start_s"]) - 0.3
+            f.write(f"{start:.3f} $PMCL,CAL,START,{a.cal}\n")
+            if a.cal in ("SPACE_POINTS", "PLANE_POINTS"):
+                t = start
+                for h in sel:
+                    t = float(h["t_start_s"]) + 0.5
+                    ref = f",{float(h['heading_mag_deg']) % 360:.2f}" if a.cal_ref else ""
+                    f.write(f"{t:.3f} $PMCL,CAL,POINT{ref}\n")
+                end = t + 1.2
+            else:
+                last = holds[a.cal_last] if a.cal_last is not None else sel[-1]
+                end = float(last["t_end_s"])
+            if not a.no_end:
+                f.write(f"{end:.3f} $PMCL,CAL,END\n")
+            f.write(f"{end + 0.1:.3f} $PMCL,CAL,SAVE\n")
+    out = os.path.join(tmp, "out.txt")
+    with open(out, "wb") as f:
+        r = subprocess.run([a.sim, "--log", log, "--script", script, "--stamp"], stdout=f,
+                           stderr=subprocess.PIPE)
+    if r.returncode != 0:
+        print(f"FAIL: compass-sim exit {r.returncode}: {r.stderr.decode()}")
+        return 1
+    if r.stderr:
+        print(f"FAIL: compass-sim diagnostics on a clean log: {r.stderr.decode()[:400]}")
+        return 1
+    problems = check_wire(out)
+    if problems:
+        print("FAIL: wire format:\n  " + "\n  ".join(problems[:10]))
+        return 1
+    lines = open(out).read().splitlines()
+    for c in a.cmd:
+        word = c.split("*")[0].split(",")
+        if not any("$PMCL,ACK," + ",".join(word[1:3]) in l for l in lines):
+            print(f"FAIL: no ACK for {c}: " + " | ".join(l for l in lines if "PMCL" in l)[:600])
+            return 1
+    for want in a.expect_reply:
+        if not any(want in l for l in lines):
+            print(f"FAIL: no output line contains {want!r}")
+            return 1
+    if a.cal:
+        results = [l.split(" ", 1)[1] for l in lines if "$PMCL,CAL,RESULT," in l]
+        if not results:
+            print("FAIL: no CAL,RESULT: " + " | ".join(l for l in lines if "PMCL" in l)[-800:])
+            return 1
+        res = results[-1]
+        print("result:", res)
+        fields = res.split("*")[0].split(",")
+        status = fields[3]
+        if a.expect == "OK":
+            if status != "OK":
+                print("FAIL: calibration failed: " + res)
+                return 1
+        else:
+            want_reason = a.expect.split(":", 1)[1]
+            if status != "FAIL" or fields[-1] != want_reason:
+                print(f"FAIL: expected FAIL with {want_reason}, got {res}")
+                return 1
+            if any("$PMCL,ACK,CAL,SAVE" in l for l in lines):
+                print("FAIL: a FAIL result was saved")
+                return 1
+    if a.max_heading is None and a.max_tilt is None:
+        print("ok")
+        return 0
+    t_from = float(holds[a.eval_from]["t_start_s"])
+    rep = [sys.executable, os.path.join(TOOLS, "heading_report.py"), "--output", out, "--truth",
+           truth, f"--from={t_from - 1e-6}"]
+    if a.max_heading is not None:
+        rep += ["--max-heading-err", str(a.max_heading)]
+    if a.max_tilt is not None:
+        rep += ["--max-tilt-err", str(a.max_tilt)]
+    if a.per_output:
+        rep.append("--per-output")
+    if a.true_heading:
+        rep.append("--true-heading")
+    return subprocess.run(rep).returncode
+
+
+if __name__ == "__main__":
+    sys.exit(main())

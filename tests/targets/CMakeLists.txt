@@ -1,0 +1,13 @@
+# Host tests of the board code that is portable C: the ISR/main-loop byte ring
+# (targets/common) and the QEMU image's line reader and command-line decoding
+# (targets/mps2-an386). The hardware-register code is exercised on the images themselves.
+set(TARGETS_DIR ${CMAKE_SOURCE_DIR}/targets)
+
+compass_unit_test(test_byte_ring test_byte_ring.c ${TARGETS_DIR}/common/byte_ring.c)
+target_include_directories(test_byte_ring PRIVATE ${TARGETS_DIR}/common)
+
+compass_unit_test(test_line_source test_line_source.c ${TARGETS_DIR}/mps2-an386/line_source.c)
+target_include_directories(test_line_source PRIVATE ${TARGETS_DIR}/mps2-an386)
+
+compass_unit_test(test_qemu_args test_qemu_args.c ${TARGETS_DIR}/mps2-an386/qemu_args.c)
+target_include_directories(test_qemu_args PRIVATE ${TARGETS_DIR}/mps2-an386)
