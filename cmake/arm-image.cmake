@@ -38,4 +38,13 @@ function(compass_arm_image target)
             ${CMAKE_CURRENT_BINARY_DIR}/${out_name}.hex ${CMAKE_CURRENT_BINARY_DIR}/${out_name}.map
         COMMENT "${out_name}: bin, hex, size, forbidden-symbol check"
         VERBATIM)
+    # cmake --build <dir> --target <target>-stack: worst-case stack (tools/stack_report.py).
+    find_package(Python3 COMPONENTS Interpreter QUIET)
+    if(Python3_Interpreter_FOUND)
+        add_custom_target(${target}-stack
+            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/stack_report.py
+                ${CMAKE_BINARY_DIR} --elf $<TARGET_FILE:${target}>
+                --objdump ${CMAKE_OBJDUMP} --nm ${CMAKE_NM}
+            DEPENDS ${target} VERBATIM)
+    endif()
 endfunction()

@@ -12,6 +12,7 @@ set(CMAKE_ASM_COMPILER arm-none-eabi-gcc)
 set(CMAKE_OBJCOPY arm-none-eabi-objcopy CACHE FILEPATH "objcopy for the board images")
 set(CMAKE_SIZE arm-none-eabi-size CACHE FILEPATH "size for the board images")
 set(CMAKE_NM arm-none-eabi-nm CACHE FILEPATH "nm for the board images")
+set(CMAKE_OBJDUMP arm-none-eabi-objdump CACHE FILEPATH "objdump for the board images")
 
 # There is no OS to run a test executable on: compiler checks build a static library.
 set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)

@@ -35,9 +35,42 @@ float cal_sphere_coverage_pct(const vec3f_t *dir, int n)
     return 100.0f * (float)hit / (float)CAL_SPHERE_CELLS;
 }
 
+float cal_sphere_coverage_corrected_pct(const mat3f_t *w, vec3f_t h, const vec3f_t *m, int n)
+{
+    unsigned long mask = 0;
+    int hit = 0;
+    for (int i = 0; i < n; i++) {
+        int c = cal_sphere_cell(mat3f_mul_vec(w, vec3f_sub(m[i], h)));
+        if (c >= 0 && !(mask & (1ul << c))) {
+            mask |= 1ul << c;
+            hit++;
+        }
+    }
+    return 100.0f * (float)hit / (float)CAL_SPHERE_CELLS;
+}
+
 void cal_point_buffer_init(struct cal_point_buffer *buf)
 {
     memset(buf, 0, sizeof(*buf));
+}
+
+void cal_point_buffer_init_planar(struct cal_point_buffer *buf)
+{
+    memset(buf, 0, sizeof(*buf));
+    buf->planar = 1;
+}
+
+static int cell_of(const struct cal_point_buffer *buf, vec3f_t m)
+{
+    vec3f_t d = vec3f_sub(m, buf->centre_ut);
+    if (!buf->planar) {
+        return cal_sphere_cell(d);
+    }
+    if (!(d.x != 0.0f || d.y != 0.0f)) {
+        return -1;
+    }
+    int s = (int)((atan2f(d.y, d.x) + PI_F) * ((float)CAL_SPHERE_CELLS / (2.0f * PI_F)));
+    return (s < 0) ? 0 : (s >= CAL_SPHERE_CELLS ? CAL_SPHERE_CELLS - 1 : s);
 }
 
 int cal_point_buffer_append(struct cal_point_buffer *buf, vec3f_t mag_ut, vec3f_t acc_g)
@@ -57,7 +90,7 @@ static void recount_cells(struct cal_point_buffer *buf)
 {
     memset(buf->cell_count, 0, sizeof(buf->cell_count));
     for (int i = 0; i < buf->n; i++) {
-        int c = cal_sphere_cell(vec3f_sub(buf->mag_ut[i], buf->centre_ut));
+        int c = cell_of(buf, buf->mag_ut[i]);
         buf->cell[i] = (signed char)c;
         if (c >= 0) {
             buf->cell_count[c]++;
@@ -89,7 +122,7 @@ int cal_point_buffer_offer(struct cal_point_buffer *buf, vec3f_t mag_ut, vec3f_t
     if (buf->n > 0 && vec3f_norm(vec3f_sub(mag_ut, buf->mag_ut[buf->n - 1])) < min_sep_ut) {
         return 0;
     }
-    int cell = cal_sphere_cell(vec3f_sub(mag_ut, buf->centre_ut));
+    int cell = cell_of(buf, mag_ut);
     int slot;
     if (buf->n < CAL_POINT_BUFFER_MAX) {
         slot = buf->n++;

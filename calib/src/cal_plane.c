@@ -79,7 +79,9 @@ unsigned cal_circle_tracker_add(struct cal_circle_tracker *t, float x_ut, float 
 void cal_plane_options_default(struct cal_plane_options *opt)
 {
     opt->tilt_limit_deg = CAL_PLANE_TILT_LIMIT_DEG;
-    opt->min_coverage_pct = 90.0f;
+    /* 64 retained points balanced over 24 sectors leave gaps of ~15°; 30° means a part
+     * of the turn was missed or rushed. */
+    opt->circle_max_gap_deg = 30.0f;
     opt->max_gap_deg = 120.0f;
     opt->max_residual_pct = 2.0f;
     opt->expected_field_ut = 0.0f;
@@ -108,28 +110,30 @@ float cal_plane_coverage_pct(const struct ellipse_solution *sol, const vec3f_t *
                              float *max_gap_deg)
 {
     unsigned char hit[CAL_PLANE_SECTORS] = {0};
+    float ang[CAL_POINT_BUFFER_MAX];
     int count = 0;
+    if (n > CAL_POINT_BUFFER_MAX) {
+        n = CAL_POINT_BUFFER_MAX;
+    }
     for (int i = 0; i < n; i++) {
-        int s = (int)(corrected_angle_deg(sol, level_ut[i]) / (360.0f / CAL_PLANE_SECTORS));
+        float a = corrected_angle_deg(sol, level_ut[i]);
+        int s = (int)(a / (360.0f / CAL_PLANE_SECTORS));
         s = (s < 0) ? 0 : (s >= CAL_PLANE_SECTORS ? CAL_PLANE_SECTORS - 1 : s);
         count += !hit[s];
         hit[s] = 1;
+        /* Insertion sort: n <= 64, O(n^2) compares but one atan2 a point. */
+        int j = i;
+        while (j > 0 && ang[j - 1] > a) {
+            ang[j] = ang[j - 1];
+            j--;
+        }
+        ang[j] = a;
     }
-    /* Largest gap: sort-free, O(n^2) on <= 64 points: for each point, the nearest
-     * point clockwise after it. */
     float gap = (n > 0) ? 360.0f : 0.0f;
     if (n > 1) {
-        gap = 0.0f;
-        for (int i = 0; i < n; i++) {
-            float ai = corrected_angle_deg(sol, level_ut[i]);
-            float next = 360.0f;
-            for (int j = 0; j < n; j++) {
-                float d = angle_wrap_360(corrected_angle_deg(sol, level_ut[j]) - ai);
-                if (j != i && d > 0.0f && d < next) {
-                    next = d;
-                }
-            }
-            gap = fmaxf(gap, next);
+        gap = ang[0] + 360.0f - ang[n - 1];   /* across north */
+        for (int i = 1; i < n; i++) {
+            gap = fmaxf(gap, ang[i] - ang[i - 1]);
         }
     }
     if (max_gap_deg) {
@@ -244,8 +248,9 @@ enum cal_reason cal_plane_circle_solve(const struct ellipse_acc *acc, const vec3
     if (r != CAL_OK) {
         return fail(out, r);
     }
-    out->quality.coverage_pct = cal_plane_coverage_pct(&sol, level, n, NULL);
-    if (!(out->quality.coverage_pct >= opt->min_coverage_pct)) {
+    float gap;
+    out->quality.coverage_pct = cal_plane_coverage_pct(&sol, level, n, &gap);
+    if (!(gap <= opt->circle_max_gap_deg)) {
         return fail(out, CAL_FAIL_POOR_COVERAGE);
     }
     return finish(&sol, level, n, 5, opt, out);

@@ -24,20 +24,17 @@ static const char *const reason_advice[CAL_REASON_COUNT] = {
     "invalid sample or argument",
 };
 
+/* Through unsigned: the enum's underlying type differs between ABIs (ARM: unsigned). */
 const char *cal_reason_name(enum cal_reason reason)
 {
-    if ((int)reason < 0 || reason >= CAL_REASON_COUNT) {
-        return "UNKNOWN";
-    }
-    return reason_names[reason];
+    unsigned idx = (unsigned)reason;
+    return (idx < (unsigned)CAL_REASON_COUNT) ? reason_names[idx] : "UNKNOWN";
 }
 
 const char *cal_reason_advice(enum cal_reason reason)
 {
-    if ((int)reason < 0 || reason >= CAL_REASON_COUNT) {
-        return "unknown reason";
-    }
-    return reason_advice[reason];
+    unsigned idx = (unsigned)reason;
+    return (idx < (unsigned)CAL_REASON_COUNT) ? reason_advice[idx] : "unknown reason";
 }
 
 void cal_quality_reset(struct cal_quality *q)

@@ -35,16 +35,29 @@ static vec3f_t unit(vec3f_t v)
     return vec3f_scale(v, 1.0f / vec3f_norm(v));
 }
 
-/* Normalising on the fly costs two square roots a point and saves 1.5 KB of stack. */
-static float build_normal(const mat3f_t *r, float s, const vec3f_t *b, const vec3f_t *acc,
-                          int n, float *jtj, float *jtr)
+struct points {
+    const mat3f_t *w;   /* NULL: identity */
+    vec3f_t h;
+    const vec3f_t *m;
+    const vec3f_t *acc;
+};
+
+static vec3f_t corrected(const struct points *p, int i)
+{
+    return p->w ? mat3f_mul_vec(p->w, vec3f_sub(p->m[i], p->h)) : p->m[i];
+}
+
+/* Correcting and normalising on the fly costs a few flops a point and saves 1.5 KB of
+ * stack over storing unit vectors. */
+static float build_normal(const mat3f_t *r, float s, const struct points *pts, int n,
+                          float *jtj, float *jtr)
 {
     memset(jtj, 0, 16 * sizeof(float));
     memset(jtr, 0, 4 * sizeof(float));
     float ss = 0.0f;
     for (int i = 0; i < n; i++) {
-        vec3f_t bu = unit(b[i]);
-        vec3f_t gb = mat3f_tmul_vec(r, unit(acc[i]));   /* R^T g */
+        vec3f_t bu = unit(corrected(pts, i));
+        vec3f_t gb = mat3f_tmul_vec(r, unit(pts->acc[i]));   /* R^T g */
         float res = vec3f_dot(gb, bu) - s;
         vec3f_t e = vec3f_cross(bu, gb);                /* d res / d δ */
         float j[4] = {e.x, e.y, e.z, -1.0f};
@@ -74,9 +87,11 @@ static int angle_information(const float *jtj, int n, float cos2, float *vec, fl
     return linalg_sym_eigen(m, vec, eig, 3);
 }
 
-enum cal_reason cal_rotation_solve(const vec3f_t *b, const vec3f_t *acc, int n, int max_iter,
+enum cal_reason cal_rotation_solve(const mat3f_t *w, vec3f_t h, const vec3f_t *m,
+                                   const vec3f_t *acc, int n, int max_iter,
                                    struct cal_rotation_result *out)
 {
+    const struct points pts = {w, h, m, acc};
     out->r = mat3f_identity();
     out->sin_dip = NAN;
     out->dip_deg = NAN;
@@ -93,12 +108,13 @@ enum cal_reason cal_rotation_solve(const vec3f_t *b, const vec3f_t *acc, int n, 
     }
     float s = 0.0f;
     for (int i = 0; i < n; i++) {
-        float nb = vec3f_is_finite(b[i]) ? vec3f_norm(b[i]) : 0.0f;
+        vec3f_t bi = corrected(&pts, i);
+        float nb = vec3f_is_finite(bi) ? vec3f_norm(bi) : 0.0f;
         float ng = vec3f_is_finite(acc[i]) ? vec3f_norm(acc[i]) : 0.0f;
         if (!(nb > 0.0f) || !(ng > 0.0f) || !isfinite(nb) || !isfinite(ng)) {
             return CAL_FAIL_INVALID_INPUT;
         }
-        s += vec3f_dot(b[i], acc[i]) / (nb * ng);
+        s += vec3f_dot(bi, acc[i]) / (nb * ng);
     }
     s /= (float)n;   /* start: mean sin(dip) with R = I */
     mat3f_t r = mat3f_identity();
@@ -106,7 +122,7 @@ enum cal_reason cal_rotation_solve(const vec3f_t *b, const vec3f_t *acc, int n, 
     float cos2 = fmaxf(1.0f - s * s, 1e-4f);
     float vec[9], eig[3];
     for (int it = 0; it < max_iter; it++) {
-        build_normal(&r, s, b, acc, n, jtj, jtr);
+        build_normal(&r, s, &pts, n, jtj, jtr);
         if (angle_information(jtj, n, cos2, vec, eig) != 0 || !(jtj[15] > 0.0f)) {
             return CAL_FAIL_NUMERICAL;
         }
@@ -139,7 +155,7 @@ enum cal_reason cal_rotation_solve(const vec3f_t *b, const vec3f_t *acc, int n, 
             break;
         }
     }
-    out->residual_rms = build_normal(&r, s, b, acc, n, jtj, jtr);
+    out->residual_rms = build_normal(&r, s, &pts, n, jtj, jtr);
     if (angle_information(jtj, n, cos2, vec, eig) != 0) {
         return CAL_FAIL_NUMERICAL;
     }

@@ -79,11 +79,7 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
     q->residual_rms_ut = ellipsoid_residual_rms_ut(&sol, mag_ut, n);
     q->residual_pct = 100.0f * q->residual_rms_ut / sol.field_ut;
 
-    vec3f_t b[MAX_RETAINED];
-    for (int i = 0; i < n; i++) {
-        b[i] = mat3f_mul_vec(&sol.w, vec3f_sub(mag_ut[i], sol.hard_iron_ut));
-    }
-    q->coverage_pct = cal_sphere_coverage_pct(b, n);
+    q->coverage_pct = cal_sphere_coverage_corrected_pct(&sol.w, sol.hard_iron_ut, mag_ut, n);
     if (!(q->residual_pct <= opt->max_residual_pct)) {
         return fail(out, CAL_FAIL_RESIDUAL_TOO_LARGE);
     }
@@ -92,7 +88,7 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
     float sin_dip = NAN;
     if (opt->recover_rotation) {
         struct cal_rotation_result rr;
-        r = cal_rotation_solve(b, acc_g, n, 8, &rr);
+        r = cal_rotation_solve(&sol.w, sol.hard_iron_ut, mag_ut, acc_g, n, 8, &rr);
         if (r != CAL_OK) {
             return fail(out, r);
         }
@@ -104,9 +100,10 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
         /* Dip for the quality figure only: mean angle between gravity and field. */
         float s = 0.0f;
         for (int i = 0; i < n; i++) {
-            float nb = vec3f_norm(b[i]), ng = vec3f_norm(acc_g[i]);
+            vec3f_t b = mat3f_mul_vec(&sol.w, vec3f_sub(mag_ut[i], sol.hard_iron_ut));
+            float nb = vec3f_norm(b), ng = vec3f_norm(acc_g[i]);
             if (nb > 0.0f && ng > 0.0f) {
-                s += vec3f_dot(b[i], acc_g[i]) / (nb * ng);
+                s += vec3f_dot(b, acc_g[i]) / (nb * ng);
             }
         }
         sin_dip = s / (float)n;

@@ -78,23 +78,46 @@ static enum cal_event finish_capture(struct cal_session *s)
     return CAL_EVENT_POINT_DONE;
 }
 
-static void rotation_sample(struct cal_session *s, vec3f_t mag_ut, vec3f_t acc_g)
+static void rotation_sample(struct cal_session *s, uint64_t t_us, vec3f_t mag_ut, vec3f_t acc_g)
 {
     float field = vec3f_norm(mag_ut);
     float scale = (s->expected_field_ut > 0.0f) ? s->expected_field_ut : field;
-    if (s->have_last_accepted &&
-        vec3f_norm(vec3f_sub(mag_ut, s->last_accepted_mag)) < CAL_ROTATION_MIN_STEP_FRAC * scale) {
-        return;
+
+    /* Every sample that moved far enough feeds the ellipsoid (magnetometer only). */
+    if (!s->have_last_accepted ||
+        vec3f_norm(vec3f_sub(mag_ut, s->last_accepted_mag)) >= CAL_ROTATION_MIN_STEP_FRAC * scale) {
+        if (ellipsoid_acc_add(&s->acc, mag_ut) == CAL_OK) {
+            s->last_accepted_mag = mag_ut;
+            s->have_last_accepted = 1;
+        }
     }
-    if (ellipsoid_acc_add(&s->acc, mag_ut) != CAL_OK) {
-        return;
+
+    /* Retained points: the mid-block sample, when the block shows no linear acceleration. */
+    float a_norm = vec3f_norm(acc_g);
+    if (s->block_n == 0) {
+        s->block_start_us = t_us;
+        s->block_norm_sum = 0.0f;
+        s->block_norm_sq = 0.0f;
+        s->block_have_mid = 0;
     }
-    s->last_accepted_mag = mag_ut;
-    s->have_last_accepted = 1;
-    /* The accelerometer is gravity only while the board is not accelerating: the retained
-     * points (rotation recovery) take only samples near 1 g. */
-    if (fabsf(vec3f_norm(acc_g) - 1.0f) < CAL_STILL_ACC_TOL_G) {
-        cal_point_buffer_offer(&s->points, mag_ut, acc_g, CAL_ROTATION_MIN_STEP_FRAC * scale);
+    s->block_n++;
+    s->block_norm_sum += a_norm - 1.0f;
+    s->block_norm_sq += (a_norm - 1.0f) * (a_norm - 1.0f);
+    if (!s->block_have_mid && t_us >= s->block_start_us + CAL_ROTATION_BLOCK_US / 2u) {
+        s->block_mid_mag = mag_ut;
+        s->block_mid_acc = acc_g;
+        s->block_have_mid = 1;
+    }
+    if (t_us + 1u >= s->block_start_us + CAL_ROTATION_BLOCK_US) {
+        float n = (float)s->block_n;
+        float mean = s->block_norm_sum / n;
+        float var = fmaxf(0.0f, s->block_norm_sq / n - mean * mean);
+        if (s->block_have_mid && s->block_n >= 3 && fabsf(mean) < CAL_STILL_ACC_TOL_G &&
+            var < CAL_STILL_ACC_STD_G * CAL_STILL_ACC_STD_G) {
+            cal_point_buffer_offer(&s->points, s->block_mid_mag, s->block_mid_acc,
+                                   CAL_ROTATION_MIN_STEP_FRAC * scale);
+        }
+        s->block_n = 0;
     }
 }
 
@@ -118,7 +141,7 @@ enum cal_event cal_session_sample(struct cal_session *s, uint64_t t_us, vec3f_t 
         return CAL_EVENT_NONE;
     }
     if (s->mode == ONSITE_SPACE_ROTATION) {
-        rotation_sample(s, mag_ut, acc_g);
+        rotation_sample(s, t_us, mag_ut, acc_g);
     } else if (s->mode == ONSITE_PLANE_CIRCLE) {
         if (cal_plane_circle_sample(s, mag_ut, acc_g, mount)) {
             cal_session_end(s, mount);

@@ -16,8 +16,9 @@
 #define FAULT_EXIT_STATUS 70
 
 void Reset_Handler(void);
-void Default_Handler(void);
 void Fault_Handler(void);
+/* An interrupt nobody enabled is as much a bug as a fault: same report. */
+void Default_Handler(void) __attribute__((alias("Fault_Handler")));
 void fault_report(const uint32_t *frame, uint32_t exc_return);
 
 void NMI_Handler(void) __attribute__((weak, alias("Fault_Handler")));
@@ -61,12 +62,6 @@ void Reset_Handler(void)
 {
     startup_init_runtime();
     semihost_exit(main());
-}
-
-/* An interrupt nobody enabled: as much a bug as a fault. */
-void Default_Handler(void)
-{
-    Fault_Handler();
 }
 
 /* Finds the stacked exception frame (MSP or PSP, from EXC_RETURN bit 2) and reports it. */

@@ -8,3 +8,9 @@ compass_unit_test(test_calib_vs_eigen test_vs_eigen.cpp eigen_reference.cpp ${CA
 set_source_files_properties(test_vs_eigen.cpp eigen_reference.cpp PROPERTIES
     COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 compass_unit_test(test_calib_plane test_plane.c ${CALFIT_SUPPORT})
+
+# Benchmark (not a test): instruction counts with valgrind --tool=callgrind.
+add_executable(bench_calib ${CMAKE_SOURCE_DIR}/tools/bench_calib.c ${CALFIT_SUPPORT})
+target_include_directories(bench_calib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bench_calib PRIVATE compass_calib m)
+target_compile_options(bench_calib PRIVATE -Wall -Wextra -Werror)

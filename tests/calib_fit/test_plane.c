@@ -86,19 +86,20 @@ static void test_plane_circle_recovers_2d(void **state)
         struct cal_point_buffer buf;
         struct cal_circle_tracker tr;
         ellipse_acc_init(&acc, 0.0f);
-        cal_point_buffer_init(&buf);
+        cal_point_buffer_init_planar(&buf);
         cal_circle_tracker_init(&tr);
         unsigned flags = 0;
-        /* One and a bit turns at 10 Hz, 36°/s, on a deck rocking by up to 1°. */
+        /* One and a bit turns at 10 Hz, 36°/s, on a deck rocking by 0.3° (the levelled fit
+         * sees the vertical hard iron leak in as tilt·hz: the documented limitation). */
         for (int i = 0; i < 110; i++) {
             vec3f_t mag, g;
-            level_sample(&d, 100.0 + 3.6 * i, 0.8 * sin(0.3 * i), 1.0 * cos(0.2 * i), 0.05, &rng, &mag, &g, NULL);
+            level_sample(&d, 100.0 + 3.6 * i, 0.3 * sin(0.3 * i), 0.3 * cos(0.2 * i), 0.05, &rng, &mag, &g, NULL);
             struct attitude att;
             attitude_compute(g, mag, &att);
             flags = cal_circle_tracker_add(&tr, att.level_mag.x, att.level_mag.y, att.pitch_deg,
                                            att.roll_deg, CAL_PLANE_TILT_LIMIT_DEG);
             assert_int_equal(ellipse_acc_add(&acc, att.level_mag.x, att.level_mag.y), CAL_OK);
-            cal_point_buffer_offer(&buf, mag, g, 0.05f * (float)d.field_ut);
+            cal_point_buffer_offer(&buf, mag, g, 0.01f * (float)d.field_ut);
         }
         printf("tracker: turned %.1f deg, max step %.1f deg, too fast %d\n", (double)tr.unwrapped_deg,
                (double)tr.max_step_deg, tr.too_fast);
@@ -145,9 +146,14 @@ static void test_plane_circle_tracker(void **state)
     }
     assert_true(f & CIRCLE_COMPLETE);
     assert_int_equal(tr.too_fast, 0);
-    /* Too fast: an 80° jump in one sample. */
-    float a = -(float)(380 + 80) * 0.017453292f;
-    f = cal_circle_tracker_add(&tr, 35.0f + 20.0f * cosf(a), -10.0f + 20.0f * sinf(a), 0.0f, 0.0f, 5.0f);
+    /* Too fast: a turn at 40° per sample. */
+    struct cal_circle_tracker fast;
+    cal_circle_tracker_init(&fast);
+    for (int i = 0; i < 12; i++) {
+        float b = -(float)i * 40.0f * 0.017453292f;
+        f = cal_circle_tracker_add(&fast, 35.0f + 20.0f * cosf(b), -10.0f + 20.0f * sinf(b), 0.0f, 0.0f, 5.0f);
+    }
+    assert_true(fast.too_fast > 0);
     assert_true(f & CIRCLE_TOO_FAST);
     /* Tilted: refused and not tracked. */
     float before = tr.unwrapped_deg;

@@ -426,7 +426,7 @@ static void test_rotation_observability(void **state)
         a[i] = vec3f((float)g[0], (float)g[1], (float)g[2]);
     }
     struct cal_rotation_result rr;
-    assert_int_equal(cal_rotation_solve(b, a, 24, 8, &rr), CAL_OK);
+    assert_int_equal(cal_rotation_solve(NULL, vec3f(0, 0, 0), b, a, 24, 8, &rr), CAL_OK);
     assert_int_equal(rr.observed_axes, 2);
     assert_true(rr.info_min < 1e-4f);
     assert_float_equal(rr.dip_deg, 60.0f, 0.01f);
@@ -446,7 +446,7 @@ static void test_rotation_observability(void **state)
         b[i] = sc.buf.mag_ut[i];
         a[i] = sc.buf.acc_g[i];
     }
-    assert_int_equal(cal_rotation_solve(b, a, 12, 8, &rr), CAL_OK);
+    assert_int_equal(cal_rotation_solve(NULL, vec3f(0, 0, 0), b, a, 12, 8, &rr), CAL_OK);
     assert_int_equal(rr.observed_axes, 3);
     assert_true(rr.angle_deg < 0.01f);
 }

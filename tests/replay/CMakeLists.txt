@@ -50,3 +50,35 @@ add_test(NAME replay_factory_errors_uncorrected_fails
             --sim $<TARGET_FILE:compass-sim> --gen $<TARGET_FILE:scenario-gen>
             --scenario ${SCN_SHARED}/factory_errors.scn --max-heading 0.3)
 set_tests_properties(replay_factory_errors_uncorrected_fails PROPERTIES WILL_FAIL TRUE)
+
+# Issue 3: on-site calibration through the serial commands, solved on the device.
+# SPACE_POINTS with 12 attitudes, seed-like interference (~12° before): ≤ 0.1° level and
+# tilted to ±60°.
+set(SPACE ${SCN}/space12_eval.scn)
+replay_test(replay_cal_space_points --scenario ${SPACE} --session SPACE_POINTS:0:12 --eval-from 12
+    --max-heading 0.1 --max-tilt 0.015)
+# Harder cases: hard iron as large as the Earth field, dip 75°, weak 22 µT and strong 65 µT
+# fields, an asymmetric (rotated 3°) soft iron that needs the dip-invariant rotation step.
+replay_test(replay_cal_hard_iron_earth --scenario ${SPACE} --set hard_iron=35,-25,25
+    --session SPACE_POINTS:0:12 --eval-from 12 --max-heading 0.1)
+replay_test(replay_cal_dip75 --scenario ${SPACE} --set field=52,75,12
+    --session SPACE_POINTS:0:12 --eval-from 12 --max-heading 0.15)
+replay_test(replay_cal_weak_field_22 --scenario ${SPACE} --set field=22,-30,-10
+    --session SPACE_POINTS:0:12 --eval-from 12 --max-heading 0.1)
+replay_test(replay_cal_strong_field_65 --scenario ${SPACE} --set field=65,70,5
+    --session SPACE_POINTS:0:12 --eval-from 12 --max-heading 0.15)
+replay_test(replay_cal_rotated_soft_iron --scenario ${SPACE}
+    --set soft_iron=1.08,0.06,0.01,-0.04,0.93,0.05,0.02,-0.03,1.02
+    --session SPACE_POINTS:0:12 --eval-from 12 --max-heading 0.1)
+# Degenerate inputs are refused with their reason and the old calibration stays active:
+# a good calibration, then an all-level point set (COPLANAR), then accuracy still holds.
+replay_test(replay_cal_coplanar_keeps_old --scenario ${SPACE}
+    --session SPACE_POINTS:0:12 --session SPACE_POINTS:12:12:FAIL-COPLANAR --eval-from 24
+    --max-heading 0.1)
+replay_test(replay_cal_too_few_points --scenario ${SPACE} --session SPACE_POINTS:0:11:FAIL-TOO_FEW_POINTS)
+# SPACE_ROTATION: continuous tumbling, and the same by hand with tremor and 30 mg of
+# linear acceleration.
+replay_test(replay_cal_space_rotation --scenario ${SCN}/rotation_eval.scn --session SPACE_ROTATION:0:2
+    --eval-from 2 --max-heading 0.1 --expect-reply "$PMCL,CAL,PROGRESS,")
+replay_test(replay_cal_space_rotation_handheld --scenario ${SCN}/handheld_rotation.scn
+    --session SPACE_ROTATION:0:2 --eval-from 2 --max-heading 0.2)

@@ -58,13 +58,10 @@ def main():
     ap.add_argument("--line", action="append", default=[])
     ap.add_argument("--seed")
     ap.add_argument("--cmd", action="append", default=[], help="command sent before the data")
-    ap.add_argument("--cal", help="calibration mode")
-    ap.add_argument("--cal-first", type=int, default=0)
-    ap.add_argument("--cal-points", type=int, default=12)
-    ap.add_argument("--cal-last", type=int, help="continuous modes: END after this hold")
-    ap.add_argument("--cal-ref", action="store_true")
-    ap.add_argument("--no-end", action="store_true", help="continuous modes: no END (auto end)")
-    ap.add_argument("--expect", default="OK")
+    ap.add_argument("--session", action="append", default=[],
+                    help="MODE:FIRST:COUNT[:EXPECT][:ref] calibration on holds FIRST..FIRST+COUNT-1; "
+                         "continuous modes run from the first hold's start to the last hold's end; "
+                         "EXPECT is OK (default) or FAIL-<REASON>")
     ap.add_argument("--expect-reply", action="append", default=[],
                     help="a substring that must appear in some output line")
     ap.add_argument("--eval-from", type=int, default=0, help="first hold index evaluated")
@@ -94,22 +91,23 @@ def main():
     with open(script, "w") as f:
         for c in a.cmd:
             f.write(f"{t0 - 0.5:.3f} {c}\n")
-        if a.cal:
-            sel = holds[a.cal_first:a.cal_first + a.cal_points]
+        for spec in a.session:
+            parts = spec.split(":")
+            mode, first, count = parts[0], int(parts[1]), int(parts[2])
+            use_ref = "ref" in parts[3:]
+            sel = holds[first:first + count]
             start = float(sel[0]["t_start_s"]) - 0.3
-            f.write(f"{start:.3f} $PMCL,CAL,START,{a.cal}\n")
-            if a.cal in ("SPACE_POINTS", "PLANE_POINTS"):
+            f.write(f"{start:.3f} $PMCL,CAL,START,{mode}\n")
+            if mode in ("SPACE_POINTS", "PLANE_POINTS"):
                 t = start
                 for h in sel:
                     t = float(h["t_start_s"]) + 0.5
-                    ref = f",{float(h['heading_mag_deg']) % 360:.2f}" if a.cal_ref else ""
+                    ref = f",{float(h['heading_mag_deg']) % 360:.2f}" if use_ref else ""
                     f.write(f"{t:.3f} $PMCL,CAL,POINT{ref}\n")
                 end = t + 1.2
             else:
-                last = holds[a.cal_last] if a.cal_last is not None else sel[-1]
-                end = float(last["t_end_s"])
-            if not a.no_end:
-                f.write(f"{end:.3f} $PMCL,CAL,END\n")
+                end = float(sel[-1]["t_end_s"])
+            f.write(f"{end:.3f} $PMCL,CAL,END\n")
             f.write(f"{end + 0.1:.3f} $PMCL,CAL,SAVE\n")
     out = os.path.join(tmp, "out.txt")
     with open(out, "wb") as f:
@@ -135,25 +133,27 @@ def main():
         if not any(want in l for l in lines):
             print(f"FAIL: no output line contains {want!r}")
             return 1
-    if a.cal:
-        results = [l.split(" ", 1)[1] for l in lines if "$PMCL,CAL,RESULT," in l]
-        if not results:
-            print("FAIL: no CAL,RESULT: " + " | ".join(l for l in lines if "PMCL" in l)[-800:])
-            return 1
-        res = results[-1]
+    results = [l.split(" ", 1)[1] for l in lines if "$PMCL,CAL,RESULT," in l]
+    saves = [l for l in lines if "$PMCL,ACK,CAL,SAVE" in l or "NO_OK_RESULT_TO_SAVE" in l]
+    if len(results) != len(a.session) or len(saves) != len(a.session):
+        print(f"FAIL: {len(a.session)} sessions but {len(results)} CAL,RESULT and {len(saves)} SAVE replies: "
+              + " | ".join(l for l in lines if "PMCL" in l and "CAPTURING" not in l)[-1200:])
+        return 1
+    for spec, res, save in zip(a.session, results, saves):
+        parts = spec.split(":")
+        expect = next((p for p in parts[3:] if p != "ref"), "OK")
         print("result:", res)
         fields = res.split("*")[0].split(",")
-        status = fields[3]
-        if a.expect == "OK":
-            if status != "OK":
+        if expect == "OK":
+            if fields[3] != "OK" or "ACK,CAL,SAVE" not in save:
                 print("FAIL: calibration failed: " + res)
                 return 1
         else:
-            want_reason = a.expect.split(":", 1)[1]
-            if status != "FAIL" or fields[-1] != want_reason:
-                print(f"FAIL: expected FAIL with {want_reason}, got {res}")
+            reason = expect.split("-", 1)[1]
+            if fields[3] != "FAIL" or fields[-1] != reason:
+                print(f"FAIL: expected FAIL with {reason}, got {res}")
                 return 1
-            if any("$PMCL,ACK,CAL,SAVE" in l for l in lines):
+            if "ACK,CAL,SAVE" in save:
                 print("FAIL: a FAIL result was saved")
                 return 1
     if a.max_heading is None and a.max_tilt is None:

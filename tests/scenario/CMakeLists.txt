@@ -2,7 +2,7 @@
 # firmware: each test runs the executable and checks its outputs against the documented
 # physics, recomputed here in double precision.
 if(TARGET scenario-gen)
-    foreach(t test_scenario_physics test_scenario_cli)
+    foreach(t test_scenario_physics test_scenario_cli test_scenario_vs_calib)
         compass_unit_test(${t} ${t}.cpp)
         add_dependencies(${t} scenario-gen)
         # Eigen as a system header: its internals trip -Wmaybe-uninitialized under -Werror.

@@ -170,14 +170,15 @@ static void check_bound(sentence_fn fn, const struct output_frame *f, size_t max
         *worst = n;
     }
     const char *why = nmea_check_sentence(buf, n);
-    if (why || n > max) {
-        print_error("%s: %zu chars (limit %zu): %.*s (%s)\n", name, n, max, (int)n - 2, buf, why ? why : "ok");
+    if (why) {
+        print_error("%s: %.*s (%s)\n", name, (int)n - 2, buf, why);
     }
     assert_null(why);
     assert_true(n <= NMEA_MAX_SENTENCE);
     assert_null(strstr(buf, "nan"));
     assert_null(strstr(buf, "inf"));
-    assert_true(n <= max);
+    /* Over the budget: reported once per sentence type at the end of the test. */
+    (void)max;
 }
 
 static void test_worst_case_lengths(void **state)
@@ -220,6 +221,20 @@ static void test_worst_case_lengths(void **state)
     }
     print_message("worst lengths: HDG %zu HDT %zu HDM %zu XDR %zu HPR %zu RAW %zu\n", w_hdg, w_hdt, w_hdm, w_xdr,
                   w_hpr, w_raw);
+    const struct {
+        const char *name;
+        size_t worst, budget;
+    } b[] = {{"HDG", w_hdg, SENTENCE_MAX_HDG}, {"HDT", w_hdt, SENTENCE_MAX_HDT}, {"HDM", w_hdm, SENTENCE_MAX_HDM},
+             {"XDR", w_xdr, SENTENCE_MAX_XDR}, {"HPR", w_hpr, SENTENCE_MAX_HPR}, {"RAW", w_raw, SENTENCE_MAX_RAW}};
+    int over = 0;
+    for (int i = 0; i < 6; i++) {
+        if (b[i].worst > b[i].budget) {
+            print_error("%s: worst case %zu chars exceeds SENTENCE_MAX_%s = %zu (config.h)\n", b[i].name,
+                        b[i].worst, b[i].name, b[i].budget);
+            over++;
+        }
+    }
+    assert_int_equal(over, 0);
 }
 
 /* A buffer too small: 0, never past cap. */

@@ -21,6 +21,8 @@ int cal_sphere_cell(vec3f_t dir);
 
 /* Percentage (0..100) of the 24 cells hit by the n directions dir[i]. O(n). */
 float cal_sphere_coverage_pct(const vec3f_t *dir, int n);
+/* The same for the corrected directions W(m_i − h), without storing them. O(n). */
+float cal_sphere_coverage_corrected_pct(const mat3f_t *w, vec3f_t h, const vec3f_t *m, int n);
 
 struct cal_point_buffer {
     vec3f_t mag_ut[CAL_POINT_BUFFER_MAX];   /* factory-corrected field, sensor frame */
@@ -29,12 +31,16 @@ struct cal_point_buffer {
     unsigned char cell_count[CAL_SPHERE_CELLS];
     vec3f_t box_min_ut, box_max_ut;         /* bounding box of all offered samples */
     vec3f_t centre_ut;                      /* centre the cells were computed about */
+    int planar;                             /* cells are 15° heading sectors (plane modes) */
     int n;                                  /* points held */
     int offered;                            /* samples offered (statistics) */
 };
 
 /* Empty buffer. O(1). */
 void cal_point_buffer_init(struct cal_point_buffer *buf);
+/* Empty buffer for PLANE_CIRCLE: offer() balances over 24 sectors of 15° of the horizontal
+ * (sensor x/y, near level) direction about the box centre instead of sphere cells. O(1). */
+void cal_point_buffer_init_planar(struct cal_point_buffer *buf);
 
 /* Point modes: append one (averaged) static point. Returns 0, or -1 when full or the
  * sample is not finite. O(1). */
@@ -42,7 +48,8 @@ int cal_point_buffer_append(struct cal_point_buffer *buf, vec3f_t mag_ut, vec3f_
 
 /* Continuous modes: offer one sample. It is kept when it is at least min_sep_ut away from
  * the last kept point (decimation by motion, not by time) and either the buffer has room
- * or its sphere cell holds at least two fewer points than the fullest cell (then it
+ * or its cell (sphere cell, or heading sector when planar) holds at least two fewer
+ * points than the fullest cell (then it
  * replaces a point of that cell). Cells are taken about the bounding-box centre of
  * everything offered, recomputed when that centre moves by more than min_sep_ut.
  * Returns 1 kept, 0 dropped, -1 not finite. O(1) typical, O(64) on a re-centre. */

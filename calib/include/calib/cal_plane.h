@@ -72,7 +72,7 @@ unsigned cal_circle_tracker_add(struct cal_circle_tracker *t, float x_ut, float 
 
 struct cal_plane_options {
     float tilt_limit_deg;        /* default CAL_PLANE_TILT_LIMIT_DEG */
-    float min_coverage_pct;      /* PLANE_CIRCLE: sectors visited, default 90 */
+    float circle_max_gap_deg;    /* PLANE_CIRCLE: largest heading gap, default 30 */
     float max_gap_deg;           /* PLANE_POINTS: largest heading gap, default 120 */
     float max_residual_pct;      /* default 2 (of the horizontal field) */
     float expected_field_ut;     /* > 0 with expected_dip_deg: gives hz; else hz = 0 */
@@ -89,7 +89,8 @@ float cal_plane_coverage_pct(const struct ellipse_solution *sol, const vec3f_t *
 /* PLANE_CIRCLE solve: acc holds every (level) sample; mag_ut/acc_g the n <= 64 retained
  * raw points (sensor frame) used for the tilt check, residual and coverage.
  * Stack ~1 KB. Returns out->quality.reason: CAL_OK, TOO_FEW_POINTS (< 5), NOT_LEVEL (a
- * retained point beyond the tilt limit), POOR_COVERAGE, NOT_ELLIPSOID,
+ * retained point beyond the tilt limit), POOR_COVERAGE (a gap in the corrected
+ * headings of the retained points above opt->circle_max_gap_deg), NOT_ELLIPSOID,
  * SOFT_IRON_IMPLAUSIBLE, FIELD_IMPLAUSIBLE (horizontal field < 2 µT or > 80 µT),
  * RESIDUAL_TOO_LARGE, INVALID_INPUT, NUMERICAL. out->quality.level_only = 1. */
 enum cal_reason cal_plane_circle_solve(const struct ellipse_acc *acc, const vec3f_t *mag_ut,

@@ -39,13 +39,15 @@ struct cal_rotation_result {
     float angle_deg;      /* size of the recovered rotation */
 };
 
-/* Recover R and the dip from n points: corrected field b[i] = W(m_i − h) (any units) and
- * accelerometer acc[i] (any units, gravity-positive). At most max_iter Gauss-Newton steps
- * (<= 10 used). O(max_iter · n · 60) flops, stack ~300 B.
+/* Recover R and the dip from n points: field m[i] corrected as b_i = W(m_i − h) (w NULL:
+ * identity, h ignored; any units) and accelerometer acc[i] (any units, gravity-positive).
+ * At most max_iter Gauss-Newton steps (<= 10 used). O(max_iter · n · 80) flops, stack
+ * ~500 B (the corrected points are recomputed, not stored).
  * Returns CAL_OK (out filled; rotation applied only along observed axes), TOO_FEW_POINTS
  * (n < 4), INVALID_INPUT (non-finite or zero vector), NUMERICAL (non-convergence or a
  * rotation above CAL_ROTATION_MAX_DEG: out->r is identity). */
-enum cal_reason cal_rotation_solve(const vec3f_t *b, const vec3f_t *acc, int n, int max_iter,
+enum cal_reason cal_rotation_solve(const mat3f_t *w, vec3f_t h, const vec3f_t *m,
+                                   const vec3f_t *acc, int n, int max_iter,
                                    struct cal_rotation_result *out);
 
 /* Rotation matrix exp([w]x) of a rotation vector w (rad). O(1). */

@@ -35,7 +35,14 @@ enum cal_session_state {
  * accepted one (fraction of the field: 0.035 ≈ 2°), and use its accelerometer for the
  * rotation step only while |a| is within CAL_STILL_ACC_TOL_G of 1 g (hand-held motion). */
 #define CAL_ROTATION_MIN_STEP_FRAC 0.035f
-#define CAL_STILL_ACC_TOL_G 0.03f
+#define CAL_STILL_ACC_TOL_G 0.02f
+/* ... and |a| varying by less than this (std) within the block. */
+#define CAL_STILL_ACC_STD_G 0.004f
+/* Space rotation: retained points are taken once per block, the magnetometer and
+ * accelerometer sample at the block's middle, and only when the board was not accelerating:
+ * a pure rotation keeps |a| at 1 g, so the spread of |a| within the block detects linear
+ * acceleration whatever the rotation (no gyro needed). */
+#define CAL_ROTATION_BLOCK_US 500000u
 /* PROGRESS report period in continuous modes. */
 #define CAL_PROGRESS_PERIOD_US 1000000u
 /* Plane modes: tilt above this is "not level". */
@@ -72,6 +79,12 @@ struct cal_session {
     vec3f_t last_accepted_mag;
     int have_last_accepted;
     uint64_t next_progress_us;
+    /* space rotation: accelerometer block around the point's magnetometer sample */
+    uint64_t block_start_us;
+    int block_n;
+    float block_norm_sum, block_norm_sq;
+    vec3f_t block_mid_mag, block_mid_acc;
+    int block_have_mid;
     float expected_field_ut;     /* 0: unknown */
     /* plane modes */
     float ref_heading_deg[CAL_POINT_BUFFER_MAX];
