@@ -4,6 +4,7 @@
 #include "calib/cal_rotation.h"
 
 #include <math.h>
+#include <stddef.h>
 
 #define MAX_RETAINED CAL_POINT_BUFFER_MAX
 
@@ -19,6 +20,9 @@ void cal_space_options_default(struct cal_space_options *opt)
     opt->min_points = 12;
     opt->recover_rotation = 1;
     opt->refine_iterations = 10;
+    opt->rotation_mag_ut = NULL;
+    opt->rotation_acc_g = NULL;
+    opt->rotation_n = 0;
 }
 
 static enum cal_reason fail(struct cal_result *out, enum cal_reason why)
@@ -86,17 +90,25 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
 
     mat3f_t rot = mat3f_identity();
     float sin_dip = NAN;
-    if (opt->recover_rotation) {
+    const int separate = (opt->rotation_mag_ut != NULL && opt->rotation_acc_g != NULL);
+    int rotation_done = 0;
+    if (opt->recover_rotation && (!separate || opt->rotation_n >= CAL_ROTATION_MIN_POINTS)) {
         struct cal_rotation_result rr;
-        r = cal_rotation_solve(&sol.w, sol.hard_iron_ut, mag_ut, acc_g, n, 8, &rr);
-        if (r != CAL_OK) {
+        r = separate ? cal_rotation_solve(&sol.w, sol.hard_iron_ut, opt->rotation_mag_ut, opt->rotation_acc_g,
+                                          opt->rotation_n, 8, &rr)
+                     : cal_rotation_solve(&sol.w, sol.hard_iron_ut, mag_ut, acc_g, n, 8, &rr);
+        if (r != CAL_OK && !separate) {
             return fail(out, r);
         }
-        rot = rr.r;
-        sin_dip = rr.sin_dip;
-        q->dip_deg = rr.dip_deg;
-        q->rotation_observed = (rr.observed_axes == 3);
-    } else {
+        if (r == CAL_OK) {
+            rot = rr.r;
+            sin_dip = rr.sin_dip;
+            q->dip_deg = rr.dip_deg;
+            q->rotation_observed = (rr.observed_axes == 3);
+            rotation_done = 1;
+        }
+    }
+    if (!rotation_done) {
         /* Dip for the quality figure only: mean angle between gravity and field. */
         float s = 0.0f;
         for (int i = 0; i < n; i++) {
@@ -111,7 +123,7 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
     }
     float horiz = sol.field_ut * sqrtf(fmaxf(1.0f - sin_dip * sin_dip, 1e-4f));
     q->heading_error_deg = cal_predicted_heading_error_deg(
-        q->residual_rms_ut, n, opt->recover_rotation ? 12 : 9, horiz);
+        q->residual_rms_ut, n, rotation_done ? 12 : 9, horiz);
 
     out->hard_iron_ut = sol.hard_iron_ut;
     out->soft_w = sol.w;

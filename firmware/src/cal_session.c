@@ -8,14 +8,23 @@
 
 #define RAD_TO_DEG 57.29577951308232f
 
-void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expected_field_ut, uint64_t now_us)
+void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expected_field_ut,
+                       float expected_dip_deg, uint64_t now_us)
 {
     memset(s, 0, sizeof *s);
     s->state = CAL_SESSION_COLLECTING;
     s->mode = mode;
     s->expected_field_ut = (expected_field_ut > 0.0f) ? expected_field_ut : 0.0f;
+    s->expected_dip_deg = expected_dip_deg;
     ellipsoid_acc_init(&s->acc, s->expected_field_ut);
-    cal_point_buffer_init(&s->points);
+    ellipse_acc_init(&s->plane_acc, s->expected_field_ut);
+    cal_circle_tracker_init(&s->tracker);
+    if (mode == ONSITE_PLANE_CIRCLE || mode == ONSITE_PLANE_POINTS) {
+        cal_point_buffer_init_planar(&s->points);
+    } else {
+        cal_point_buffer_init(&s->points);
+    }
+    cal_point_buffer_init(&s->still);
     cal_quality_reset(&s->result.quality);
     s->next_progress_us = now_us + CAL_PROGRESS_PERIOD_US;
 }
@@ -56,7 +65,7 @@ static float total_std(vec3f_t m2, int n)
     return (n > 1) ? sqrtf((m2.x + m2.y + m2.z) / (float)(n - 1)) : 0.0f;
 }
 
-static enum cal_event finish_capture(struct cal_session *s)
+static enum cal_event finish_capture(struct cal_session *s, const mat3f_t *mount)
 {
     struct cal_capture *c = &s->capture;
     c->active = 0;
@@ -67,8 +76,14 @@ static enum cal_event finish_capture(struct cal_session *s)
     if (total_std(c->m2_acc, c->n) > CAL_MOVE_ACC_STD_G || total_std(c->m2_mag, c->n) > CAL_MOVE_MAG_STD_FRAC * field) {
         return CAL_EVENT_POINT_MOVED;
     }
-    if (ellipsoid_acc_add(&s->acc, c->mean_mag) != CAL_OK ||
-        cal_point_buffer_append(&s->points, c->mean_mag, c->mean_acc) != 0) {
+    if (s->mode == ONSITE_PLANE_POINTS) {
+        /* Plane points live in the carrier frame, where "level" is defined. */
+        if (cal_point_buffer_append(&s->points, mat3f_mul_vec(mount, c->mean_mag),
+                                    mat3f_mul_vec(mount, c->mean_acc)) != 0) {
+            return CAL_EVENT_POINT_INVALID;
+        }
+    } else if (ellipsoid_acc_add(&s->acc, c->mean_mag) != CAL_OK ||
+               cal_point_buffer_append(&s->points, c->mean_mag, c->mean_acc) != 0) {
         return CAL_EVENT_POINT_INVALID;
     }
     s->ref_heading_deg[s->points.n - 1] = c->has_ref ? c->ref_heading_deg : NAN;
@@ -82,18 +97,22 @@ static void rotation_sample(struct cal_session *s, uint64_t t_us, vec3f_t mag_ut
 {
     float field = vec3f_norm(mag_ut);
     float scale = (s->expected_field_ut > 0.0f) ? s->expected_field_ut : field;
+    float min_step_ut = CAL_ROTATION_MIN_STEP_FRAC * scale;
 
-    /* Every sample that moved far enough feeds the ellipsoid (magnetometer only). */
-    if (!s->have_last_accepted ||
-        vec3f_norm(vec3f_sub(mag_ut, s->last_accepted_mag)) >= CAL_ROTATION_MIN_STEP_FRAC * scale) {
+    /* Every sample that moved far enough feeds the ellipsoid and is offered as a retained
+     * point (the magnetometer does not care about linear acceleration). */
+    if (!s->have_last_accepted || vec3f_norm(vec3f_sub(mag_ut, s->last_accepted_mag)) >= min_step_ut) {
         if (ellipsoid_acc_add(&s->acc, mag_ut) == CAL_OK) {
             s->last_accepted_mag = mag_ut;
             s->have_last_accepted = 1;
+            cal_point_buffer_offer(&s->points, mag_ut, acc_g, min_step_ut);
         }
     }
 
-    /* Retained points: the mid-block sample, when the block shows no linear acceleration. */
-    float a_norm = vec3f_norm(acc_g);
+    /* Rotation points: the middle sample of a block in which |a| stayed at 1 g. A pure
+     * rotation keeps |a| constant, so its spread detects linear acceleration whatever the
+     * rotation, without a gyro. */
+    float a_dev = vec3f_norm(acc_g) - 1.0f;
     if (s->block_n == 0) {
         s->block_start_us = t_us;
         s->block_norm_sum = 0.0f;
@@ -101,8 +120,8 @@ static void rotation_sample(struct cal_session *s, uint64_t t_us, vec3f_t mag_ut
         s->block_have_mid = 0;
     }
     s->block_n++;
-    s->block_norm_sum += a_norm - 1.0f;
-    s->block_norm_sq += (a_norm - 1.0f) * (a_norm - 1.0f);
+    s->block_norm_sum += a_dev;
+    s->block_norm_sq += a_dev * a_dev;
     if (!s->block_have_mid && t_us >= s->block_start_us + CAL_ROTATION_BLOCK_US / 2u) {
         s->block_mid_mag = mag_ut;
         s->block_mid_acc = acc_g;
@@ -114,8 +133,7 @@ static void rotation_sample(struct cal_session *s, uint64_t t_us, vec3f_t mag_ut
         float var = fmaxf(0.0f, s->block_norm_sq / n - mean * mean);
         if (s->block_have_mid && s->block_n >= 3 && fabsf(mean) < CAL_STILL_ACC_TOL_G &&
             var < CAL_STILL_ACC_STD_G * CAL_STILL_ACC_STD_G) {
-            cal_point_buffer_offer(&s->points, s->block_mid_mag, s->block_mid_acc,
-                                   CAL_ROTATION_MIN_STEP_FRAC * scale);
+            cal_point_buffer_offer(&s->still, s->block_mid_mag, s->block_mid_acc, min_step_ut);
         }
         s->block_n = 0;
     }
@@ -133,7 +151,7 @@ enum cal_event cal_session_sample(struct cal_session *s, uint64_t t_us, vec3f_t 
             return CAL_EVENT_NONE;
         }
         if (t_us >= c->t_start_us + CAL_POINT_CAPTURE_US) {
-            return finish_capture(s);
+            return finish_capture(s, mount);
         }
         c->n++;
         welford(&c->mean_mag, &c->m2_mag, c->n, mag_ut);
@@ -166,18 +184,20 @@ int cal_session_points(const struct cal_session *s)
 float cal_session_coverage_pct(const struct cal_session *s)
 {
     if (s->mode == ONSITE_PLANE_CIRCLE) {
-        return fminf(100.0f, fabsf(s->turned_deg) / 3.6f);
+        return fminf(100.0f, fabsf(s->tracker.unwrapped_deg) / 3.6f);
     }
+    if (s->mode == ONSITE_PLANE_POINTS) {
+        return fminf(100.0f, 100.0f * (float)s->points.n / 12.0f);
+    }
+    /* Field directions about the centre of what was seen, in 24 equal-area cells. */
     vec3f_t dirs[CAL_POINT_BUFFER_MAX];
-    vec3f_t centre = vec3f_scale(vec3f_add(s->points.box_min_ut, s->points.box_max_ut), 0.5f);
-    if (s->mode == ONSITE_SPACE_POINTS || s->mode == ONSITE_PLANE_POINTS) {
-        /* Point modes: the box is not maintained by append; use the points' mean. */
-        vec3f_t sum = vec3f(0, 0, 0);
-        for (int i = 0; i < s->points.n; i++) {
-            sum = vec3f_add(sum, s->points.mag_ut[i]);
-        }
-        centre = s->points.n ? vec3f_scale(sum, 1.0f / (float)s->points.n) : sum;
+    vec3f_t lo = s->points.mag_ut[0], hi = lo;
+    for (int i = 1; i < s->points.n; i++) {
+        vec3f_t m = s->points.mag_ut[i];
+        lo = vec3f(fminf(lo.x, m.x), fminf(lo.y, m.y), fminf(lo.z, m.z));
+        hi = vec3f(fmaxf(hi.x, m.x), fmaxf(hi.y, m.y), fmaxf(hi.z, m.z));
     }
+    vec3f_t centre = vec3f_scale(vec3f_add(lo, hi), 0.5f);
     for (int i = 0; i < s->points.n; i++) {
         dirs[i] = vec3f_sub(s->points.mag_ut[i], centre);
     }
@@ -223,10 +243,14 @@ enum cal_reason cal_session_end(struct cal_session *s, const mat3f_t *mount)
         struct cal_space_options opt;
         cal_space_options_default(&opt);
         opt.expected_field_ut = s->expected_field_ut;
-        /* ICD: SPACE_POINTS needs 12 points; continuous rotation needs many more samples. */
+        /* ICD: SPACE_POINTS needs 12 points; continuous rotation many more samples. */
         opt.min_points = (s->mode == ONSITE_SPACE_POINTS) ? 12 : 30;
+        if (s->mode == ONSITE_SPACE_ROTATION) {
+            opt.rotation_mag_ut = s->still.mag_ut;
+            opt.rotation_acc_g = s->still.acc_g;
+            opt.rotation_n = s->still.n;
+        }
         why = cal_space_solve(&s->acc, s->points.mag_ut, s->points.acc_g, s->points.n, &opt, &s->result);
-        s->result.quality.coverage_pct = cal_session_coverage_pct(s);
     } else {
         why = cal_plane_solve(s, mount);
     }

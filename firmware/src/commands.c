@@ -273,11 +273,14 @@ static void cmd_info(struct app *app, struct args *a)
         reply_error(app, ERR_BAD_ARG, "INFO_TAKES_NO_ARGUMENTS");
         return;
     }
+    /* Two sentences: identity, then state (one would not fit 82 characters). */
     struct reply r;
     reply_begin(&r, "INFO");
     reply_field(&r, "MCL601-FW");
     reply_field(&r, COMPASS_VERSION);
     reply_field(&r, COMPASS_BUILD_ID);
+    reply_send(app, &r);
+    reply_begin(&r, "INFO");
     reply_field(&r, "CAL");
     reply_field(&r, modes[app->onsite.mode]);
     reply_field_uint(&r, app->onsite.points);

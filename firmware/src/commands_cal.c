@@ -104,8 +104,10 @@ static void cal_start(struct app *app, struct args *a)
     }
     for (unsigned i = 0; i < sizeof mode_names / sizeof mode_names[0]; i++) {
         if (arg_is(a, 0, mode_names[i].name)) {
-            float expected = (app->cfg.decl.mode == DECL_AUTO) ? app->cfg.decl.field_ut : 0.0f;
-            cal_session_start(&app->cal, mode_names[i].mode, expected, app->last.t_us);
+            /* With SET,DECL,AUTO the WMM field is the expected field of the checks. */
+            int known = (app->cfg.decl.mode == DECL_AUTO);
+            cal_session_start(&app->cal, mode_names[i].mode, known ? app->cfg.decl.field_ut : 0.0f,
+                              known ? app->cfg.decl.dip_deg : 0.0f, app->last.t_us);
             ack_echo(app, a);
             return;
         }

@@ -3,7 +3,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "calib/attitude.h"
+#include "calib/cal_deviation.h"
 
 void onsite_record_none(struct onsite_record *r)
 {
@@ -30,11 +30,7 @@ int onsite_record_valid(const struct onsite_record *r)
 
 float onsite_record_correct_heading(const struct onsite_record *r, float heading_deg)
 {
-    if (!r->has_deviation) {
-        return heading_deg;
-    }
     const float *d = r->deviation_deg;
-    float a = heading_deg * 0.017453292519943295f;
-    float dev = d[0] + d[1] * sinf(a) + d[2] * cosf(a) + d[3] * sinf(2.0f * a) + d[4] * cosf(2.0f * a);
-    return angle_wrap_360(heading_deg - dev);
+    struct deviation_params p = {d[0], d[1], d[2], d[3], d[4], r->has_deviation};
+    return cal_deviation_apply(&p, heading_deg);
 }

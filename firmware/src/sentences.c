@@ -43,8 +43,10 @@ size_t sentence_hdg(const struct output_frame *f, char *buf, size_t cap)
     }
     text_puts(&t, ",,,");
     if (f->decl_known) {
-        text_put_fixed(&t, fabsf(f->decl_deg), 2);
-        text_puts(&t, f->decl_deg < 0.0f ? ",W" : ",E");
+        /* E/W from the printed value, so that -0.004 goes out as "0.00,E", not "0.00,W". */
+        float d = roundf(f->decl_deg * 100.0f) / 100.0f;
+        text_put_fixed(&t, fabsf(d), 2);
+        text_puts(&t, d < 0.0f ? ",W" : ",E");
     } else {
         text_putc(&t, ',');
     }

@@ -13,7 +13,7 @@ add_executable(compass-qemu
     ${CMAKE_SOURCE_DIR}/targets/common/startup_common.c)
 target_include_directories(compass-qemu PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
     ${CMAKE_SOURCE_DIR}/targets/common)
-target_compile_options(compass-qemu PRIVATE ${COMPASS_WARNINGS})
+target_compile_options(compass-qemu PRIVATE ${COMPASS_WARNINGS} -Wconversion -Wsign-conversion)
 target_link_libraries(compass-qemu PRIVATE compass_replay compass_firmware compass_calib m)
 compass_arm_image(compass-qemu
     LINKER_SCRIPT ${CMAKE_SOURCE_DIR}/linker/mps2-an386.ld

@@ -13,7 +13,8 @@ add_executable(firmware
     ${CMAKE_SOURCE_DIR}/targets/common/byte_ring.c)
 target_include_directories(firmware PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
     ${CMAKE_SOURCE_DIR}/targets/common)
-target_compile_options(firmware PRIVATE ${COMPASS_WARNINGS})
+# Board code is also held to -Wconversion (register arithmetic is where truncation bites).
+target_compile_options(firmware PRIVATE ${COMPASS_WARNINGS} -Wconversion -Wsign-conversion)
 target_link_libraries(firmware PRIVATE compass_firmware compass_calib m)
 compass_arm_image(firmware
     LINKER_SCRIPT ${CMAKE_SOURCE_DIR}/linker/stm32l431xc.ld

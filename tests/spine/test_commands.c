@@ -13,6 +13,8 @@
 
 #include "fake_board.h"
 #include "firmware/app.h"
+#include "firmware/onsite_record.h"
+#include "firmware/param_store.h"
 #include "nmea_check.h"
 #include "ref_math.h"
 
@@ -89,6 +91,24 @@ static void expect_reply(const char *line, const char *body)
     }
     assert_int_equal(n, 1);
     assert_string_equal(board.tx, want);
+}
+
+/* Exactly two sentences (INFO): the first starting with "$<prefix>", the second with
+ * "$<second>". */
+static void expect_two(const char *line, const char *prefix, const char *second)
+{
+    cmd(line);
+    static struct nmea_line lines[NMEA_CHECK_MAX_LINES];
+    int n = check_all(lines);
+    const char *next = strstr(board.tx, "\r\n");
+    if (n != 2 || strncmp(board.tx + 1, prefix, strlen(prefix)) != 0 || !next ||
+        strncmp(next + 3, second, strlen(second)) != 0) {
+        print_error("\"%s\" -> \"%s\", want \"$%s...\" then \"$%s...\"\n", line, board.tx, prefix, second);
+    }
+    assert_int_equal(n, 2);
+    assert_true(strncmp(board.tx + 1, prefix, strlen(prefix)) == 0);
+    assert_non_null(next);
+    assert_true(strncmp(next + 3, second, strlen(second)) == 0);
 }
 
 /* Exactly one sentence, starting with "$<prefix>". */
@@ -394,14 +414,36 @@ static void test_get(void **state)
 static void test_info(void **state)
 {
     (void)state;
-    expect_prefix("$PMCL,INFO", "PMCL,INFO,MCL601-FW,");
-    /* Version x.y.z then a build id, a calibration summary and the factory state. */
+    expect_two("$PMCL,INFO", "PMCL,INFO,MCL601-FW,", "PMCL,INFO,CAL,");
+    /* Version x.y.z and a build id; then a calibration summary and the factory state. */
     unsigned a, b, c;
     assert_int_equal(sscanf(board.tx, "$PMCL,INFO,MCL601-FW,%u.%u.%u,", &a, &b, &c), 3);
-    assert_non_null(strstr(board.tx, ",CAL,NONE,"));
+    assert_non_null(strstr(board.tx, "$PMCL,INFO,CAL,NONE,"));
     assert_non_null(strstr(board.tx, ",FAC,NOMINAL"));
-    expect_prefix(with_cs("PMCL,INFO", 0, 0), "PMCL,INFO,MCL601-FW,");
+    expect_two(with_cs("PMCL,INFO", 0, 0), "PMCL,INFO,MCL601-FW,", "PMCL,INFO,CAL,");
     expect_prefix("$PMCL,INFO,X", "PMCL,ERR,3,");
+}
+
+/* INFO after a stored on-site calibration with many points: INFO sentences within 82
+ * characters (not an ERR instead). */
+static void test_info_with_calibration(void **state)
+{
+    (void)state;
+    struct onsite_record rec;
+    onsite_record_none(&rec);
+    rec.mode = ONSITE_SPACE_ROTATION;
+    rec.points = 1500;
+    rec.predicted_error_deg = 12.34f;
+    rec.field_ut = 48.0f;
+    rec.dip_deg = 60.0f;
+    assert_true(onsite_record_valid(&rec));
+    assert_int_equal(param_store_save(&board.hal, PARAM_AREA_ONSITE, ONSITE_RECORD_KIND, ONSITE_RECORD_VERSION,
+                                      &rec, sizeof rec), HAL_OK);
+    power_on();
+    assert_non_null(strstr(boot_banner, ",CAL,OK,"));
+    expect_prefix("$PMCL,GET,CAL", "PMCL,ACK,GET,CAL,SPACE_ROTATION,1500,12.34");
+    expect_two("$PMCL,INFO", "PMCL,INFO,MCL601-FW,", "PMCL,INFO,CAL,");
+    assert_non_null(strstr(board.tx, ",CAL,SPACE_ROTATION,1500,12.34,"));
 }
 
 static void test_save_power_cycle(void **state)
@@ -579,6 +621,7 @@ int main(void)
         cmocka_unit_test_setup(test_mount, setup),
         cmocka_unit_test_setup(test_get, setup),
         cmocka_unit_test_setup(test_info, setup),
+        cmocka_unit_test_setup(test_info_with_calibration, setup),
         cmocka_unit_test_setup(test_save_power_cycle, setup),
         cmocka_unit_test_setup(test_corrupt_config_boots_defaults, setup),
         cmocka_unit_test_setup(test_circular_average, setup),

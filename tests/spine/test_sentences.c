@@ -65,6 +65,13 @@ static void test_hdg(void **state)
     expect(sentence_hdg, &f, "HCHDG,123.46,,,7.25,W");
     f.decl_deg = 0.0f;
     expect(sentence_hdg, &f, "HCHDG,123.46,,,0.00,E");
+    f.decl_deg = -0.004f; /* rounds to zero: no "0.00,W" */
+    expect(sentence_hdg, &f, "HCHDG,123.46,,,0.00,E");
+    f.decl_deg = -0.006f;
+    expect(sentence_hdg, &f, "HCHDG,123.46,,,0.01,W");
+    f.decl_deg = 12.345678f;
+    expect(sentence_hdg, &f, "HCHDG,123.46,,,12.35,E");
+    f.decl_deg = 0.0f;
     f.heading_valid = 0;
     expect(sentence_hdg, &f, "HCHDG,,,,0.00,E");
     f.decl_known = 0;

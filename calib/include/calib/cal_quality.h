@@ -20,6 +20,8 @@ enum cal_reason {
     CAL_FAIL_POOR_COVERAGE,        /* too little of the circle/sphere was visited */
     CAL_FAIL_NOT_LEVEL,            /* plane mode with too much tilt */
     CAL_FAIL_INVALID_INPUT,        /* NaN/inf or absurd sample, bad arguments */
+    CAL_FAIL_INCOMPLETE_TURN,      /* plane circle ended before a full 360° turn */
+    CAL_FAIL_TOO_FAST,             /* turned too fast for the sample rate */
     CAL_REASON_COUNT
 };
 

@@ -25,7 +25,17 @@ struct cal_space_options {
     int min_points;            /* accumulated samples needed: 12 SPACE_POINTS (ICD), 10 min */
     int recover_rotation;      /* 1: run the dip-invariant rotation recovery (default) */
     int refine_iterations;     /* LM iterations, default 10 */
+    /* Points for the rotation step when they differ from the refinement points (e.g. only
+     * the moments a hand-held board was not accelerating); NULL: the refinement points.
+     * With fewer than CAL_ROTATION_MIN_POINTS of them the rotation is left unobserved
+     * (identity, quality.rotation_observed = 0) instead of failing the solve. */
+    const vec3f_t *rotation_mag_ut;
+    const vec3f_t *rotation_acc_g;
+    int rotation_n;
 };
+
+/* Fewest separate rotation points the rotation step is attempted with. */
+#define CAL_ROTATION_MIN_POINTS 8
 
 /* Unknown field range (worldwide 22-65 µT with margin) when no expected field is given. */
 #define CAL_FIELD_MIN_UT 15.0f

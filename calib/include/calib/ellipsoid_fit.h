@@ -83,10 +83,12 @@ float ellipsoid_acc_spread_ratio(const struct ellipsoid_acc *acc);
  * natural radius is still computed); <= 0 or NAN: scale to the natural radius.
  * Stack ~1 KB (10x10 SVD). O(10^4-10^5) flops. Returns CAL_OK or:
  *   TOO_FEW_POINTS (< 10 samples), COPLANAR (spread ratio < ELLIPSOID_MIN_SPREAD_RATIO),
- *   NUMERICAL (SVD failed, null space not unique, non-finite), NOT_ELLIPSOID (quadric
+ *   NUMERICAL (SVD failed, null space not unique, non-finite), POOR_COVERAGE (smallest singular value not
+ *   below half the next: the data do not pin one quadric), NOT_ELLIPSOID (quadric
  *   not positive definite after sign normalisation), SOFT_IRON_IMPLAUSIBLE (axis ratio
  *   above ELLIPSOID_MAX_AXIS_RATIO). Plausibility of the field itself is the caller's
- *   (see cal_space.h). *out is written on CAL_OK only. */
+ *   (see cal_space.h). *out is written on CAL_OK and, for diagnostics, on
+ *   SOFT_IRON_IMPLAUSIBLE; otherwise untouched. */
 enum cal_reason ellipsoid_fit_solve(const struct ellipsoid_acc *acc, float expected_field_ut,
                                     struct ellipsoid_solution *out);
 

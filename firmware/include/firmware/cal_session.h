@@ -11,6 +11,9 @@
 #include <stdint.h>
 
 #include "calib/cal_coverage.h"
+#include "calib/cal_deviation.h"
+#include "calib/cal_ellipse.h"
+#include "calib/cal_plane.h"
 #include "calib/cal_quality.h"
 #include "calib/cal_space.h"
 #include "calib/ellipsoid_fit.h"
@@ -45,10 +48,8 @@ enum cal_session_state {
 #define CAL_ROTATION_BLOCK_US 500000u
 /* PROGRESS report period in continuous modes. */
 #define CAL_PROGRESS_PERIOD_US 1000000u
-/* Plane modes: tilt above this is "not level". */
-#define CAL_PLANE_MAX_TILT_DEG 5.0f
-/* Plane circle: a heading step larger than this between samples is "too fast". */
-#define CAL_PLANE_MAX_STEP_DEG 20.0f
+/* Plane circle: more than this share of samples too tilted / too fast fails the turn. */
+#define CAL_PLANE_MAX_BAD_SHARE 0.2f
 
 struct cal_capture {
     int active;
@@ -73,33 +74,41 @@ enum cal_event {
 struct cal_session {
     enum cal_session_state state;
     enum onsite_mode mode;
+    float expected_field_ut;     /* 0: unknown */
+    float expected_dip_deg;      /* valid when expected_field_ut > 0 */
+    /* space modes: every accepted sample (SPACE_ROTATION) or point (SPACE_POINTS) */
     struct ellipsoid_acc acc;
+    /* plane circle: every level sample, and the turn tracker */
+    struct ellipse_acc plane_acc;
+    struct cal_circle_tracker tracker;
+    /* retained points: refinement, coverage, residuals (space: sensor frame; plane:
+     * carrier frame) */
     struct cal_point_buffer points;
+    /* SPACE_ROTATION: points taken while the board was not accelerating, for the rotation
+     * step (the accelerometer must be gravity only there) */
+    struct cal_point_buffer still;
     struct cal_capture capture;
+    float ref_heading_deg[CAL_POINT_BUFFER_MAX];
+    int ref_count;
     vec3f_t last_accepted_mag;
     int have_last_accepted;
     uint64_t next_progress_us;
-    /* space rotation: accelerometer block around the point's magnetometer sample */
+    /* SPACE_ROTATION: |a| statistics of the current block, and its middle sample */
     uint64_t block_start_us;
     int block_n;
     float block_norm_sum, block_norm_sq;
     vec3f_t block_mid_mag, block_mid_acc;
     int block_have_mid;
-    float expected_field_ut;     /* 0: unknown */
-    /* plane modes */
-    float ref_heading_deg[CAL_POINT_BUFFER_MAX];
-    int ref_count;
-    float turned_deg;            /* unwrapped heading travelled (plane circle) */
-    float last_heading_deg;
-    int have_last_heading;
-    uint32_t tilted_samples, fast_steps, plane_samples;
     /* result */
     struct cal_result result;
-    struct onsite_record pending;   /* what SAVE would store (valid when result OK) */
+    struct deviation_params deviation; /* PLANE_POINTS with references */
+    struct onsite_record pending;      /* what SAVE would store (valid when result OK) */
 };
 
-/* Start a session in mode; expected_field_ut > 0 when the local field is known (WMM). */
-void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expected_field_ut, uint64_t now_us);
+/* Start a session in mode; expected_field_ut > 0 (and its dip) when the local field is
+ * known (WMM). */
+void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expected_field_ut,
+                       float expected_dip_deg, uint64_t now_us);
 void cal_session_abort(struct cal_session *s);
 /* Begin a 1 s POINT capture (multi-point modes). Returns CAL_OK, CAL_FAIL_INVALID_INPUT
  * (wrong mode/state or a capture already running). */

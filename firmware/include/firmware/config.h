@@ -57,10 +57,10 @@ int config_baud_supported(uint32_t baud);
 
 /* Worst-case lengths ($ to LF) of each sentence, asserted by tests/firmware. */
 #define SENTENCE_MAX_HDG 29u
-#define SENTENCE_MAX_HDT 19u
-#define SENTENCE_MAX_HDM 19u
+#define SENTENCE_MAX_HDT 20u
+#define SENTENCE_MAX_HDM 20u
 #define SENTENCE_MAX_XDR 44u
 #define SENTENCE_MAX_HPR 43u
-#define SENTENCE_MAX_RAW 80u
+#define SENTENCE_MAX_RAW 82u
 
 #endif /* FIRMWARE_CONFIG_H */
