@@ -15,7 +15,9 @@ vec3f_t mounting_axis_vector(enum mount_axis a)
 
 int mounting_index(enum mount_axis sx, enum mount_axis sy)
 {
-    if ((int)sx < 0 || (int)sx > 5 || (int)sy < 0 || (int)sy > 5 || axis_of(sx) == axis_of(sy)) {
+    /* Unsigned compare: the enum may be unsigned (short enums on ARM), and a negative code
+     * from a cast still lands out of range. */
+    if ((unsigned)sx > 5u || (unsigned)sy > 5u || axis_of(sx) == axis_of(sy)) {
         return -1;
     }
     int j = 0;

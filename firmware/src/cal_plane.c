@@ -51,13 +51,17 @@ static enum cal_reason circle_solve(struct cal_session *s)
     q->points_used = t->samples;
     q->level_only = 1;
     q->coverage_pct = fminf(100.0f, fabsf(t->unwrapped_deg) / 3.6f);
-    if (t->samples > 0 && (float)t->tilted > CAL_PLANE_MAX_BAD_SHARE * (float)t->samples) {
+    const int seen = t->samples + t->tilted;
+    if (seen > 0 && (float)t->tilted > CAL_PLANE_MAX_BAD_SHARE * (float)seen) {
         return CAL_FAIL_NOT_LEVEL;
     }
-    if (t->samples > 0 && (float)t->too_fast > CAL_PLANE_MAX_BAD_SHARE * (float)t->samples) {
+    if (t->too_fast > 0 && t->max_step_deg > CAL_PLANE_MAX_STEP_DEG) {
         return CAL_FAIL_TOO_FAST;
     }
-    if (fabsf(t->unwrapped_deg) < 360.0f) {
+    /* At END the turn may be just short of 360° (the tracker counts chords, so it lags by
+     * one chord of a few degrees); the solver's own heading-gap test (≤ 30°) decides the
+     * rest. Automatic END comes at a full 360°. */
+    if (fabsf(t->unwrapped_deg) < CAL_PLANE_END_MIN_TURN_DEG) {
         return CAL_FAIL_INCOMPLETE_TURN;
     }
     struct cal_plane_options opt;

@@ -82,3 +82,35 @@ replay_test(replay_cal_space_rotation --scenario ${SCN}/rotation_eval.scn --sess
     --eval-from 2 --max-heading 0.1 --expect-reply "$PMCL,CAL,PROGRESS,")
 replay_test(replay_cal_space_rotation_handheld --scenario ${SCN}/handheld_rotation.scn
     --session SPACE_ROTATION:0:2 --eval-from 2 --max-heading 0.2)
+
+# Plane modes (level only): PLANE_CIRCLE ≤ 0.3° at level, ended by END or by itself after
+# the full turn; refused when tilted, too fast or incomplete. PLANE_POINTS with and without
+# reference headings (the deviation curve A..E).
+replay_test(replay_cal_plane_circle --scenario ${SCN_SHARED}/plane_circle.scn --session PLANE_CIRCLE:0:2
+    --eval-from 2 --max-heading 0.3)
+replay_test(replay_cal_plane_circle_auto_end --scenario ${SCN}/plane_circle_overshoot.scn
+    --session PLANE_CIRCLE:0:2:auto --eval-from 2 --max-heading 0.3)
+replay_test(replay_cal_plane_circle_incomplete --scenario ${SCN_SHARED}/plane_circle.scn
+    --session PLANE_CIRCLE:0:1:FAIL-INCOMPLETE_TURN)
+replay_test(replay_cal_plane_circle_tilted --scenario ${SCN}/plane_circle_tilted.scn
+    --session PLANE_CIRCLE:0:2:FAIL-NOT_LEVEL)
+replay_test(replay_cal_plane_circle_too_fast --scenario ${SCN}/plane_circle_fast.scn
+    --session PLANE_CIRCLE:0:2:FAIL-TOO_FAST)
+replay_test(replay_cal_plane_points --scenario ${SCN}/plane_points_eval.scn --session PLANE_POINTS:0:8
+    --eval-from 8 --max-heading 0.3)
+replay_test(replay_cal_plane_points_reference --scenario ${SCN}/plane_points_eval.scn
+    --session PLANE_POINTS:0:8:ref --eval-from 8 --max-heading 0.3)
+replay_test(replay_cal_plane_points_bunched --scenario ${SCN}/plane_points_eval.scn
+    --session PLANE_POINTS:0:4:ref:FAIL-POOR_COVERAGE)
+
+# The command line, malformed logs, --state power cycles and corruption, MOVED.
+add_test(NAME replay_cli_and_state
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_and_state_test.py
+            $<TARGET_FILE:compass-sim> $<TARGET_FILE:scenario-gen> ${SCN})
+
+# Real recordings (BROAD, data/real/): undisturbed slow rotation against the optical
+# truth, and the attached-magnet trials calibrated with SPACE_ROTATION during the magnet
+# phase (applied to that phase in a second, power-cycled run).
+add_test(NAME replay_real_broad
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/real_broad_test.py
+            $<TARGET_FILE:compass-sim> ${CMAKE_SOURCE_DIR}/data/real ${CMAKE_SOURCE_DIR}/tools)

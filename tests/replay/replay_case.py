@@ -59,9 +59,10 @@ def main():
     ap.add_argument("--seed")
     ap.add_argument("--cmd", action="append", default=[], help="command sent before the data")
     ap.add_argument("--session", action="append", default=[],
-                    help="MODE:FIRST:COUNT[:EXPECT][:ref] calibration on holds FIRST..FIRST+COUNT-1; "
+                    help="MODE:FIRST:COUNT[:EXPECT][:ref][:auto] calibration on holds FIRST..FIRST+COUNT-1; "
                          "continuous modes run from the first hold's start to the last hold's end; "
-                         "EXPECT is OK (default) or FAIL-<REASON>")
+                         "EXPECT is OK (default) or FAIL-<REASON>; ref: POINT with the hold's heading; "
+                         "auto: no END (PLANE_CIRCLE ends itself after the full turn)")
     ap.add_argument("--expect-reply", action="append", default=[],
                     help="a substring that must appear in some output line")
     ap.add_argument("--eval-from", type=int, default=0, help="first hold index evaluated")
@@ -95,6 +96,7 @@ def main():
             parts = spec.split(":")
             mode, first, count = parts[0], int(parts[1]), int(parts[2])
             use_ref = "ref" in parts[3:]
+            auto_end = "auto" in parts[3:]
             sel = holds[first:first + count]
             start = float(sel[0]["t_start_s"]) - 0.3
             f.write(f"{start:.3f} $PMCL,CAL,START,{mode}\n")
@@ -107,7 +109,8 @@ def main():
                 end = t + 1.2
             else:
                 end = float(sel[-1]["t_end_s"])
-            f.write(f"{end:.3f} $PMCL,CAL,END\n")
+            if not auto_end:
+                f.write(f"{end:.3f} $PMCL,CAL,END\n")
             f.write(f"{end + 0.1:.3f} $PMCL,CAL,SAVE\n")
     out = os.path.join(tmp, "out.txt")
     with open(out, "wb") as f:
@@ -141,7 +144,7 @@ def main():
         return 1
     for spec, res, save in zip(a.session, results, saves):
         parts = spec.split(":")
-        expect = next((p for p in parts[3:] if p != "ref"), "OK")
+        expect = next((p for p in parts[3:] if p not in ("ref", "auto")), "OK")
         print("result:", res)
         fields = res.split("*")[0].split(",")
         if expect == "OK":

@@ -48,8 +48,10 @@ enum cal_session_state {
 #define CAL_ROTATION_BLOCK_US 500000u
 /* PROGRESS report period in continuous modes. */
 #define CAL_PROGRESS_PERIOD_US 1000000u
-/* Plane circle: more than this share of samples too tilted / too fast fails the turn. */
+/* Plane circle: more than this share of samples too tilted fails the turn. */
 #define CAL_PLANE_MAX_BAD_SHARE 0.2f
+/* Plane circle: the least turn an explicit END accepts. */
+#define CAL_PLANE_END_MIN_TURN_DEG 330.0f
 
 struct cal_capture {
     int active;
