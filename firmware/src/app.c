@@ -77,6 +77,7 @@ static void send_boot_banner(struct app *app)
 
 void app_config_changed(struct app *app)
 {
+    app->filter_started = 0; /* the frame may have changed: restart the low-pass */
     app->mount_rotation = mounting_rotation(app->cfg.mount_index);
     if (app->hal->serial_set_baud) {
         app->hal->serial_set_baud(app->hal->ctx, app->cfg.baud);
@@ -97,6 +98,25 @@ void app_init(struct app *app, const struct hal *hal)
     load_stores(app);
     app_config_changed(app);
     send_boot_banner(app);
+}
+
+/* SET,FILTER: first-order low-pass of the carrier-frame vectors (not of the angles, so
+ * nothing wraps), with the exact discrete factor for the actual sample spacing. */
+static void low_pass(struct app *app, uint64_t t_us, vec3f_t *mag, vec3f_t *acc)
+{
+    if (!app->filter_started || t_us <= app->filter_t_us) {
+        app->filter_mag_ut = *mag;
+        app->filter_acc_g = *acc;
+        app->filter_started = 1;
+    } else {
+        float dt_s = (float)(t_us - app->filter_t_us) * 1e-6f;
+        float k = 1.0f - expf(-dt_s / app->cfg.filter_s);
+        app->filter_mag_ut = vec3f_add(app->filter_mag_ut, vec3f_scale(vec3f_sub(*mag, app->filter_mag_ut), k));
+        app->filter_acc_g = vec3f_add(app->filter_acc_g, vec3f_scale(vec3f_sub(*acc, app->filter_acc_g), k));
+    }
+    app->filter_t_us = t_us;
+    *mag = app->filter_mag_ut;
+    *acc = app->filter_acc_g;
 }
 
 static void process_sample(struct app *app, const struct hal_sample *s)
@@ -124,8 +144,12 @@ static void process_sample(struct app *app, const struct hal_sample *s)
     p->mag_ut = mat3f_mul_vec(&app->mount_rotation, m2);
     p->acc_g = mat3f_mul_vec(&app->mount_rotation, p->acc_sensor_g);
 
+    vec3f_t att_mag = p->mag_ut, att_acc = p->acc_g;
+    if (app->cfg.filter_s > 0.0f && mag_ok && acc_ok) {
+        low_pass(app, p->t_us, &att_mag, &att_acc);
+    }
     struct attitude att;
-    attitude_compute(p->acc_g, p->mag_ut, &att);
+    attitude_compute(att_acc, att_mag, &att);
     p->attitude_flags = att.flags;
     p->pitch_deg = att.pitch_deg;
     p->roll_deg = att.roll_deg;

@@ -66,6 +66,8 @@ static void reply_value(struct app *app, const char *name)
     } else if (strcmp(name, "DISTURB") == 0) {
         reply_field_fixed(&r, c->disturb_field_pct, 1);
         reply_field_fixed(&r, c->disturb_dip_deg, 1);
+    } else if (strcmp(name, "FILTER") == 0) {
+        reply_field_fixed(&r, c->filter_s, 2);
     } else if (strcmp(name, "DECL") == 0) {
         static const char *const modes[] = {"OFF", "MANUAL", "AUTO"};
         reply_field(&r, modes[c->decl.mode]);
@@ -93,7 +95,7 @@ static void reply_value(struct app *app, const char *name)
 
 static void cmd_get(struct app *app, struct args *a)
 {
-    static const char *const names[] = {"RATE", "OUTPUT", "MOUNT", "BAUD", "DISTURB", "DECL", "CAL"};
+    static const char *const names[] = {"RATE", "OUTPUT", "MOUNT", "BAUD", "DISTURB", "FILTER", "DECL", "CAL"};
     if (argc_left(a) != 1) {
         reply_error(app, ERR_BAD_ARG, "GET_NEEDS_ONE_NAME");
         return;
@@ -208,6 +210,18 @@ static void set_disturb(struct app *app, struct args *a)
     ack_echo(app, a);
 }
 
+static void set_filter(struct app *app, struct args *a)
+{
+    float tau;
+    if (argc_left(a) != 1 || !arg_float(a, 0, &tau) || !(tau >= 0.0f && tau <= 10.0f)) {
+        reply_error(app, ERR_BAD_ARG, "FILTER_0_TO_10_S");
+        return;
+    }
+    app->cfg.filter_s = tau;
+    app->filter_started = 0;
+    ack_echo(app, a);
+}
+
 static void set_decl(struct app *app, struct args *a)
 {
     float deg;
@@ -234,7 +248,8 @@ static void cmd_set(struct app *app, struct args *a)
         const char *name;
         void (*fn)(struct app *, struct args *);
     } table[] = {{"RATE", set_rate}, {"OUTPUT", set_output}, {"MOUNT", set_mount},
-                 {"BAUD", set_baud}, {"DISTURB", set_disturb}, {"DECL", set_decl}};
+                 {"BAUD", set_baud}, {"DISTURB", set_disturb}, {"FILTER", set_filter},
+                 {"DECL", set_decl}};
     for (unsigned i = 0; i < sizeof table / sizeof table[0]; i++) {
         if (arg_is(a, 0, table[i].name)) {
             a->base++;

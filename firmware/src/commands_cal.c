@@ -172,6 +172,7 @@ static int store_onsite(struct app *app, const struct onsite_record *rec)
         return 0;
     }
     app->onsite = *rec;
+    app->filter_started = 0; /* the corrected field jumps: restart the low-pass */
     app->onsite_status = PARAM_LOADED;
     return 1;
 }

@@ -15,6 +15,7 @@ void config_defaults(struct config *c)
     c->can_mfr_code = 2046;
     c->disturb_field_pct = 5.0f;
     c->disturb_dip_deg = 3.0f;
+    c->filter_s = 0.0f;
     c->decl.mode = DECL_OFF;
 }
 
@@ -58,7 +59,7 @@ int config_valid(const struct config *c)
     if (c->rate_hz < 1 || c->rate_hz > 50 || (c->output_mask & ~OUT_ALL_MASK) ||
         !config_baud_supported(c->baud) || c->mount_index >= MOUNTING_COUNT ||
         c->can_mfr_code > 2047 || c->can_address > 251 ||
-        !in_range(c->disturb_field_pct, 0.1f, 100.0f) || !in_range(c->disturb_dip_deg, 0.1f, 90.0f) ||
+        !in_range(c->disturb_field_pct, 0.1f, 100.0f) || !in_range(c->disturb_dip_deg, 0.1f, 90.0f) || !in_range(c->filter_s, 0.0f, 10.0f) ||
         !config_fits_baud(c->output_mask, c->rate_hz, c->baud)) {
         return 0;
     }

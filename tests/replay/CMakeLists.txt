@@ -114,3 +114,11 @@ add_test(NAME replay_cli_and_state
 add_test(NAME replay_real_broad
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/real_broad_test.py
             $<TARGET_FILE:compass-sim> ${CMAKE_SOURCE_DIR}/data/real ${CMAKE_SOURCE_DIR}/tools)
+
+# Every output sentence (not just hold means) within 0.03° heading / 0.015° pitch and roll
+# when the output averages enough noise away: SET,RATE,1 (50 samples an output), or
+# SET,FILTER,1.0 at the default 10 Hz (after the filter has settled).
+replay_test(replay_static_per_output_1hz --scenario ${SCN}/static_long.scn --cmd "$PMCL,SET,RATE,1"
+    --per-output --settle 2 --max-heading 0.03 --max-tilt 0.015)
+replay_test(replay_static_per_output_filter --scenario ${SCN}/static_long.scn --cmd "$PMCL,SET,FILTER,1.0"
+    --per-output --settle 11 --max-heading 0.03 --max-tilt 0.015)

@@ -69,6 +69,7 @@ def main():
     ap.add_argument("--max-heading", type=float)
     ap.add_argument("--max-tilt", type=float)
     ap.add_argument("--per-output", action="store_true")
+    ap.add_argument("--settle", type=float, help="seconds skipped at each hold start")
     ap.add_argument("--true-heading", action="store_true")
     ap.add_argument("--keep", help="directory to keep the files in")
     a = ap.parse_args()
@@ -171,6 +172,8 @@ def main():
         rep += ["--max-tilt-err", str(a.max_tilt)]
     if a.per_output:
         rep.append("--per-output")
+    if a.settle is not None:
+        rep.append(f"--settle={a.settle}")
     if a.true_heading:
         rep.append("--true-heading")
     return subprocess.run(rep).returncode

@@ -49,6 +49,10 @@ struct app {
     uint64_t next_output_us;
     int schedule_started;
     struct processed_sample last;    /* latest processed sample */
+    /* SET,FILTER: low-passed carrier-frame field and gravity the attitude is taken from */
+    vec3f_t filter_mag_ut, filter_acc_g;
+    uint64_t filter_t_us;
+    int filter_started;
 
     uint8_t factory_unlocked;        /* ICD §8: cleared on every boot */
     struct cal_session cal;          /* on-site calibration session (ICD §5 CAL) */

@@ -39,6 +39,7 @@ struct config {
     uint16_t can_mfr_code;  /* 11-bit manufacturer code */
     float disturb_field_pct; /* M flag when |field| departs from the reference by more */
     float disturb_dip_deg;   /* ... or the dip by more than this */
+    float filter_s;          /* time constant of the attitude low-pass, 0 = off (0..10 s) */
     struct decl_config decl;
 };
 
