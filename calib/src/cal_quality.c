@@ -53,6 +53,7 @@ void cal_quality_reset(struct cal_quality *q)
     q->rotation_observed = 0;
     q->heading_error_deg = NAN;
     q->level_only = 0;
+    q->hard_iron_only = 0;
 }
 
 float cal_predicted_heading_error_deg(float residual_rms_ut, int points_used, int n_params,

@@ -32,6 +32,48 @@ static enum cal_reason fail(struct cal_result *out, enum cal_reason why)
     return why;
 }
 
+/* Field strength within the expected ± tolerance, or the worldwide range. */
+static enum cal_reason check_field(float natural_ut, float expected_ut, const struct cal_space_options *opt)
+{
+    if (expected_ut > 0.0f) {
+        return (fabsf(natural_ut / expected_ut - 1.0f) * 100.0f > opt->field_tol_pct) ? CAL_FAIL_FIELD_IMPLAUSIBLE
+                                                                                    : CAL_OK;
+    }
+    return (natural_ut >= CAL_FIELD_MIN_UT && natural_ut <= CAL_FIELD_MAX_UT) ? CAL_OK : CAL_FAIL_FIELD_IMPLAUSIBLE;
+}
+
+static enum cal_reason fit_full(const struct ellipsoid_acc *acc, float expected, const struct cal_space_options *opt,
+                                const vec3f_t *mag_ut, int n, struct ellipsoid_solution *sol)
+{
+    enum cal_reason r = ellipsoid_fit_solve(acc, expected, sol);
+    if (r == CAL_OK) {
+        r = check_field(sol->natural_field_ut, expected, opt);
+    }
+    if (r == CAL_OK) {
+        r = ellipsoid_fit_refine(sol, mag_ut, n, opt->refine_iterations);
+    }
+    if (r == CAL_OK && !(sol->axis_ratio <= ELLIPSOID_MAX_AXIS_RATIO)) {
+        r = CAL_FAIL_SOFT_IRON_IMPLAUSIBLE;
+    }
+    return r;
+}
+
+static enum cal_reason fit_sphere(const struct ellipsoid_acc *acc, float expected, const struct cal_space_options *opt,
+                                  const vec3f_t *mag_ut, int n, struct ellipsoid_solution *sol)
+{
+    enum cal_reason r = ellipsoid_fit_solve_sphere(acc, expected, sol);
+    if (r == CAL_OK) {
+        r = check_field(sol->natural_field_ut, expected, opt);
+    }
+    if (r == CAL_OK) {
+        r = ellipsoid_fit_refine_sphere(sol, mag_ut, n, opt->refine_iterations);
+    }
+    if (r == CAL_OK) {
+        r = check_field(sol->natural_field_ut, expected, opt);
+    }
+    return r;
+}
+
 enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *mag_ut,
                                 const vec3f_t *acc_g, int n, const struct cal_space_options *opt,
                                 struct cal_result *out)
@@ -59,33 +101,42 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
     float expected = (opt->expected_field_ut > 0.0f && isfinite(opt->expected_field_ut))
                          ? opt->expected_field_ut
                          : 0.0f;
-    struct ellipsoid_solution sol;
-    enum cal_reason r = ellipsoid_fit_solve(acc, expected, &sol);
-    if (r != CAL_OK) {
-        return fail(out, r);
-    }
-    q->field_ut = sol.natural_field_ut;
-    if (expected > 0.0f) {
-        if (fabsf(sol.natural_field_ut / expected - 1.0f) * 100.0f > opt->field_tol_pct) {
-            return fail(out, CAL_FAIL_FIELD_IMPLAUSIBLE);
+    /* Two models from the same accumulator: the full ellipsoid (9 terms: hard iron and
+     * symmetric soft iron) and the sphere (4: hard iron and scale). */
+    struct ellipsoid_solution full, sphere;
+    enum cal_reason r_full = fit_full(acc, expected, opt, mag_ut, n, &full);
+    enum cal_reason r_sphere = fit_sphere(acc, expected, opt, mag_ut, n, &sphere);
+    float rms_full = (r_full == CAL_OK) ? ellipsoid_residual_rms_ut(&full, mag_ut, n) : INFINITY;
+    float rms_sphere = (r_sphere == CAL_OK) ? ellipsoid_residual_rms_ut(&sphere, mag_ut, n) : INFINITY;
+    /* Parsimony: the soft-iron terms are kept only when they explain at least half of what
+     * the sphere leaves (rms ≤ rms_sphere / 2); below that they are fitting noise or a
+     * non-uniform field, and the sphere is the more accurate of the two. When the full
+     * model cannot be determined (too little of the sphere covered), the sphere still can. */
+    int use_sphere;
+    if (r_full == CAL_OK) {
+        use_sphere = (r_sphere == CAL_OK) && !(rms_full * CAL_SOFT_IRON_MIN_GAIN <= rms_sphere);
+    } else {
+        int recoverable = (r_full == CAL_FAIL_POOR_COVERAGE || r_full == CAL_FAIL_NOT_ELLIPSOID ||
+                           r_full == CAL_FAIL_SOFT_IRON_IMPLAUSIBLE);
+        if (!recoverable || r_sphere != CAL_OK) {
+            if (r_full == CAL_FAIL_FIELD_IMPLAUSIBLE || r_full == CAL_FAIL_SOFT_IRON_IMPLAUSIBLE) {
+                q->field_ut = full.natural_field_ut;
+            }
+            return fail(out, r_full);
         }
-    } else if (!(sol.natural_field_ut >= CAL_FIELD_MIN_UT && sol.natural_field_ut <= CAL_FIELD_MAX_UT)) {
-        return fail(out, CAL_FAIL_FIELD_IMPLAUSIBLE);
+        use_sphere = 1;
     }
-    r = ellipsoid_fit_refine(&sol, mag_ut, n, opt->refine_iterations);
-    if (r != CAL_OK) {
-        return fail(out, r);
-    }
-    if (!(sol.axis_ratio <= ELLIPSOID_MAX_AXIS_RATIO)) {
-        return fail(out, CAL_FAIL_SOFT_IRON_IMPLAUSIBLE);
-    }
+    struct ellipsoid_solution sol = use_sphere ? sphere : full;
+    q->hard_iron_only = use_sphere;
     q->field_ut = sol.field_ut;
-    q->residual_rms_ut = ellipsoid_residual_rms_ut(&sol, mag_ut, n);
+    q->residual_rms_ut = use_sphere ? rms_sphere : rms_full;
     q->residual_pct = 100.0f * q->residual_rms_ut / sol.field_ut;
 
     q->coverage_pct = cal_sphere_coverage_corrected_pct(&sol.w, sol.hard_iron_ut, mag_ut, n);
     if (!(q->residual_pct <= opt->max_residual_pct)) {
-        return fail(out, CAL_FAIL_RESIDUAL_TOO_LARGE);
+        /* A sphere standing in for a failed full fit that does not fit either: the full
+         * fit's reason (e.g. NOT_ELLIPSOID) says more than "residual too large". */
+        return fail(out, (use_sphere && r_full != CAL_OK) ? r_full : CAL_FAIL_RESIDUAL_TOO_LARGE);
     }
 
     mat3f_t rot = mat3f_identity();
@@ -94,7 +145,7 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
     int rotation_done = 0;
     if (opt->recover_rotation && (!separate || opt->rotation_n >= CAL_ROTATION_MIN_POINTS)) {
         struct cal_rotation_result rr;
-        r = separate ? cal_rotation_solve(&sol.w, sol.hard_iron_ut, opt->rotation_mag_ut, opt->rotation_acc_g,
+        enum cal_reason r = separate ? cal_rotation_solve(&sol.w, sol.hard_iron_ut, opt->rotation_mag_ut, opt->rotation_acc_g,
                                           opt->rotation_n, 8, &rr)
                      : cal_rotation_solve(&sol.w, sol.hard_iron_ut, mag_ut, acc_g, n, 8, &rr);
         if (r != CAL_OK && !separate) {
@@ -123,7 +174,7 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
     }
     float horiz = sol.field_ut * sqrtf(fmaxf(1.0f - sin_dip * sin_dip, 1e-4f));
     q->heading_error_deg = cal_predicted_heading_error_deg(
-        q->residual_rms_ut, n, rotation_done ? 12 : 9, horiz);
+        q->residual_rms_ut, n, (use_sphere ? 4 : 9) + (rotation_done ? 3 : 0), horiz);
 
     out->hard_iron_ut = sol.hard_iron_ut;
     out->soft_w = sol.w;

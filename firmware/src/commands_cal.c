@@ -3,9 +3,11 @@
  *   $PMCL,CAL,START,<mode>          → $PMCL,ACK,CAL,START,<mode>
  *   $PMCL,CAL,POINT[,<ref_deg>]     → $PMCL,ACK,CAL,POINT,CAPTURING, then after 1 s
  *                                     $PMCL,CAL,POINT,<n>,<coverage %> or ERR,10,MOVED
- *   $PMCL,CAL,END                   → $PMCL,CAL,RESULT,<OK|FAIL>,<points>,<rms µT>,<rms %>,
- *                                     <coverage %>,<heading err deg>,<field µT>,<ROT|NOROT>,
- *                                     <ALL_ATTITUDES|LEVEL_ONLY|reason>  (+ CAL,HINT on FAIL)
+ *   $PMCL,CAL,END                   → $PMCL,CAL,RESULT,OK,<points>,<rms µT>,<rms %>,<coverage %>,
+ *                                     <heading err deg>,<field µT>,<ROT|NOROT>,
+ *                                     <ALL_ATTITUDES|HARD_IRON_ONLY|LEVEL_ONLY>
+ *                                     or $PMCL,CAL,RESULT,FAIL,<reason>,<points>,<rms µT>,
+ *                                     <coverage %>,<heading err deg>, then $PMCL,CAL,HINT,<advice>
  *   $PMCL,CAL,SAVE | ABORT | CLEAR  → $PMCL,ACK,CAL,<word>
  */
 #include <math.h>
@@ -24,10 +26,11 @@ static const struct {
                   {"SPACE_POINTS", ONSITE_SPACE_POINTS},
                   {"SPACE_ROTATION", ONSITE_SPACE_ROTATION}};
 
-/* Reply fields must be finite numbers: a quality figure that is not known prints as 0. */
-static void field_or_zero(struct reply *r, float v, int decimals)
+/* Reply fields must be finite numbers: a quality figure that is not known prints as 0, and
+ * each is clamped to a width that keeps the sentence within 82 characters. */
+static void field_or_zero(struct reply *r, float v, float limit, int decimals)
 {
-    reply_field_fixed(r, isfinite(v) ? v : 0.0f, decimals);
+    reply_field_fixed(r, isfinite(v) ? fmaxf(0.0f, fminf(v, limit)) : 0.0f, decimals);
 }
 
 void cal_send_result(struct app *app)
@@ -38,18 +41,25 @@ void cal_send_result(struct app *app)
     struct reply r;
     reply_begin(&r, "CAL");
     reply_field(&r, "RESULT");
-    reply_field(&r, ok ? "OK" : "FAIL");
-    reply_field_uint(&r, (uint32_t)cal_session_points(s));
-    field_or_zero(&r, q->residual_rms_ut, 3);
-    field_or_zero(&r, q->residual_pct, 2);
-    field_or_zero(&r, q->coverage_pct, 0);
-    field_or_zero(&r, q->heading_error_deg, 2);
-    field_or_zero(&r, q->field_ut, 2);
-    reply_field(&r, q->rotation_observed ? "ROT" : "NOROT");
+    int points = cal_session_points(s);
+    uint32_t shown_points = (points < 0) ? 0u : (points > 99999 ? 99999u : (uint32_t)points);
     if (ok) {
-        reply_field(&r, q->level_only ? "LEVEL_ONLY" : "ALL_ATTITUDES");
+        reply_field(&r, "OK");
+        reply_field_uint(&r, shown_points);
+        field_or_zero(&r, q->residual_rms_ut, 99.999f, 3);
+        field_or_zero(&r, q->residual_pct, 100.0f, 2);
+        field_or_zero(&r, q->coverage_pct, 100.0f, 0);
+        field_or_zero(&r, q->heading_error_deg, 99.99f, 2);
+        field_or_zero(&r, q->field_ut, 999.99f, 2);
+        reply_field(&r, q->rotation_observed ? "ROT" : "NOROT");
+        reply_field(&r, q->level_only ? "LEVEL_ONLY" : (q->hard_iron_only ? "HARD_IRON_ONLY" : "ALL_ATTITUDES"));
     } else {
+        reply_field(&r, "FAIL");
         reply_field(&r, cal_reason_name(q->reason));
+        reply_field_uint(&r, shown_points);
+        field_or_zero(&r, q->residual_rms_ut, 99.999f, 3);
+        field_or_zero(&r, q->coverage_pct, 100.0f, 0);
+        field_or_zero(&r, q->heading_error_deg, 99.99f, 2);
     }
     reply_send(app, &r);
     if (!ok) {

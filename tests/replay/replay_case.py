@@ -154,7 +154,7 @@ def main():
                 return 1
         else:
             reason = expect.split("-", 1)[1]
-            if fields[3] != "FAIL" or fields[-1] != reason:
+            if fields[3] != "FAIL" or fields[4] != reason:
                 print(f"FAIL: expected FAIL with {reason}, got {res}")
                 return 1
             if "ACK,CAL,SAVE" in save:

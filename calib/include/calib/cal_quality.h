@@ -45,6 +45,7 @@ struct cal_quality {
     int rotation_observed;       /* 1: all three rotation axes observed and corrected */
     float heading_error_deg;     /* predicted 1-sigma heading error after calibration */
     int level_only;              /* 1: plane mode, correct only near level */
+    int hard_iron_only;          /* 1: the reduced (sphere) model was chosen: no soft iron */
 };
 
 /* Reset to "nothing known": reason NUMERICAL, counts 0, floats NAN. O(1). */

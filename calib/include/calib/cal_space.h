@@ -34,6 +34,10 @@ struct cal_space_options {
     int rotation_n;
 };
 
+/* The full (soft-iron) model is used only when its residual RMS is at most the sphere
+ * model's divided by this: otherwise the 5 extra terms are fitting noise. */
+#define CAL_SOFT_IRON_MIN_GAIN 2.0f
+
 /* Fewest separate rotation points the rotation step is attempted with. */
 #define CAL_ROTATION_MIN_POINTS 8
 
@@ -52,7 +56,10 @@ struct cal_result {
 /* Defaults as documented in struct cal_space_options, min_points 12. O(1). */
 void cal_space_options_default(struct cal_space_options *opt);
 
-/* Solve a space calibration. acc: every sample folded in; mag_ut/acc_g: the n retained
+/* Solve a space calibration. Two models are fitted from the same data, the full ellipsoid
+ * (hard iron + symmetric soft iron) and the sphere (hard iron + scale); the full one is
+ * used when it is determined and reduces the residual RMS at least CAL_SOFT_IRON_MIN_GAIN
+ * times, else the sphere (quality.hard_iron_only = 1). acc: every sample folded in; mag_ut/acc_g: the n retained
  * points (n <= CAL_POINT_BUFFER_MAX = 64) used for refinement, residuals, coverage and rotation.
  * O(acc solve + refine_iterations · n · 150) flops; stack < 2 KB; no other memory.
  * Returns out->quality.reason: CAL_OK, or TOO_FEW_POINTS (acc->count < min_points or

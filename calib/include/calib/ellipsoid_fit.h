@@ -100,6 +100,21 @@ enum cal_reason ellipsoid_fit_solve(const struct ellipsoid_acc *acc, float expec
 enum cal_reason ellipsoid_fit_refine(struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n,
                                      int max_iter);
 
+/* The reduced model, a sphere: hard iron h and one scale (W = (field/R)·I), from the same
+ * accumulator: the 10-term residual restricted to the sphere's 5 terms (R·T, T mapping
+ * (a, b, d) onto (a, a, a, 0, 0, 0, b, d)), smallest singular vector. Needs far less of the
+ * sphere covered than the full ellipsoid and cannot overfit a shape. Stack ~300 B.
+ * Returns CAL_OK, TOO_FEW_POINTS (< 6), POOR_COVERAGE (not unique), NOT_ELLIPSOID (no
+ * real sphere), NUMERICAL. */
+enum cal_reason ellipsoid_fit_solve_sphere(const struct ellipsoid_acc *acc, float expected_field_ut,
+                                           struct ellipsoid_solution *out);
+
+/* Gauss-Newton on r_i = |m_i − h| − R (4 unknowns) over n >= 5 points, at most max_iter
+ * (<= 20) steps; keeps sol->field_ut and sets W = (field/R)·I. O(max_iter · n · 30) flops.
+ * Returns CAL_OK (sol updated), TOO_FEW_POINTS, INVALID_INPUT, NUMERICAL (sol unchanged). */
+enum cal_reason ellipsoid_fit_refine_sphere(struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n,
+                                            int max_iter);
+
 /* RMS of |W(m_i − h)| − field_ut over n points (µT); NAN for n <= 0. O(n). */
 float ellipsoid_residual_rms_ut(const struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n);
 
