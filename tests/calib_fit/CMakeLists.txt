@@ -14,3 +14,4 @@ add_executable(bench_calib ${CMAKE_SOURCE_DIR}/tools/bench_calib.c ${CALFIT_SUPP
 target_include_directories(bench_calib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bench_calib PRIVATE compass_calib m)
 target_compile_options(bench_calib PRIVATE -Wall -Wextra -Werror)
+compass_unit_test(test_calib_model_selection test_model_selection.c ${CALFIT_SUPPORT})
