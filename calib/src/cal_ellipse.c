@@ -6,8 +6,6 @@
 #include <math.h>
 #include <string.h>
 
-#define MAX_SIGMA_RATIO 0.5f
-
 void ellipse_acc_init(struct ellipse_acc *acc, float field_scale_ut)
 {
     memset(acc, 0, sizeof(*acc));
@@ -39,33 +37,13 @@ enum cal_reason ellipse_fit_solve(const struct ellipse_acc *acc, struct ellipse_
     if (acc->count < 5) {
         return CAL_FAIL_TOO_FEW_POINTS;
     }
-    float a[N * N], v[N * N], sigma[N];
-    for (int i = 0; i < N; i++) {
-        for (int j = 0; j < N; j++) {
-            a[i * N + j] = (j >= i) ? acc->r[linalg_tri_index(N, i, j)] : 0.0f;
-        }
-    }
-    if (linalg_svd_jacobi(a, v, sigma, N) < 0) {
+    /* Exactly 5 samples determine the conic: sigma_min is 0 and the ratio test is moot. */
+    float p[N], sigma_ratio;
+    if (linalg_tri_null_vector(acc->r, N, p, &sigma_ratio) != 0) {
         return CAL_FAIL_NUMERICAL;
     }
-    int kmin = 0;
-    for (int k = 1; k < N; k++) {
-        kmin = (sigma[k] < sigma[kmin]) ? k : kmin;
-    }
-    float second = INFINITY;
-    for (int k = 0; k < N; k++) {
-        if (k != kmin && sigma[k] < second) {
-            second = sigma[k];
-        }
-    }
-    /* Exactly 5 samples determine the conic: sigma_min is 0 and the ratio test is moot. */
-    float sigma_ratio = (second > 0.0f) ? sigma[kmin] / second : 1.0f;
-    if (!(sigma_ratio < MAX_SIGMA_RATIO)) {
+    if (!(sigma_ratio < ELLIPSOID_MAX_SIGMA_RATIO)) {
         return CAL_FAIL_POOR_COVERAGE;
-    }
-    float p[N];
-    for (int k = 0; k < N; k++) {
-        p[k] = v[k * N + kmin];
     }
     /* Q = [[p0 p1][p1 p2]], linear (p3, p4), constant p5. Centre uc = −Q⁻¹ l. */
     float det = p[0] * p[2] - p[1] * p[1];

@@ -5,11 +5,6 @@
 
 #include <math.h>
 
-/* v is unique only when the smallest singular value is well below the next one; at 0.5
- * the two directions mix by a large angle under noise (data cover too little of the
- * ellipsoid to pin all ten terms). */
-#define MAX_SIGMA_RATIO 0.5f
-
 int ellipsoid_sym_sqrt(const mat3f_t *e, mat3f_t *root, float *eig_min, float *eig_max)
 {
     float a[9], vec[9], eig[3];
@@ -45,37 +40,12 @@ enum cal_reason ellipsoid_fit_solve(const struct ellipsoid_acc *acc, float expec
     if (ellipsoid_acc_spread_ratio(acc) < ELLIPSOID_MIN_SPREAD_RATIO) {
         return CAL_FAIL_COPLANAR;
     }
-    float a[N * N], v[N * N], sigma[N];
-    for (int i = 0; i < N; i++) {
-        for (int j = 0; j < N; j++) {
-            a[i * N + j] = (j >= i) ? acc->r[linalg_tri_index(N, i, j)] : 0.0f;
-        }
-    }
-    if (linalg_svd_jacobi(a, v, sigma, N) < 0) {
+    float p[N], sigma_ratio;
+    if (linalg_tri_null_vector(acc->r, N, p, &sigma_ratio) != 0) {
         return CAL_FAIL_NUMERICAL;
     }
-    int kmin = 0;
-    for (int k = 1; k < N; k++) {
-        if (sigma[k] < sigma[kmin]) {
-            kmin = k;
-        }
-    }
-    float second = INFINITY;
-    for (int k = 0; k < N; k++) {
-        if (k != kmin && sigma[k] < second) {
-            second = sigma[k];
-        }
-    }
-    if (!(second > 0.0f)) {
-        return CAL_FAIL_NUMERICAL;
-    }
-    float sigma_ratio = sigma[kmin] / second;
-    if (!(sigma_ratio < MAX_SIGMA_RATIO)) {
+    if (!(sigma_ratio < ELLIPSOID_MAX_SIGMA_RATIO)) {
         return CAL_FAIL_POOR_COVERAGE;
-    }
-    float p[N];
-    for (int k = 0; k < N; k++) {
-        p[k] = v[k * N + kmin];
     }
 
     mat3f_t q = {{{p[0], p[3], p[4]}, {p[3], p[1], p[5]}, {p[4], p[5], p[2]}}};

@@ -27,35 +27,18 @@ enum cal_reason ellipsoid_fit_solve_sphere(const struct ellipsoid_acc *acc, floa
         float row[N5] = {rij[0] + rij[1] + rij[2], rij[6], rij[7], rij[8], rij[9]};
         linalg_qr_add_row(r5, N5, row);
     }
-    float a[N5 * N5], v[N5 * N5], sigma[N5];
-    for (int i = 0; i < N5; i++) {
-        for (int j = 0; j < N5; j++) {
-            a[i * N5 + j] = (j >= i) ? r5[linalg_tri_index(N5, i, j)] : 0.0f;
-        }
-    }
-    if (linalg_svd_jacobi(a, v, sigma, N5) < 0) {
-        return CAL_FAIL_NUMERICAL;
-    }
-    int kmin = 0;
-    for (int k = 1; k < N5; k++) {
-        if (sigma[k] < sigma[kmin]) {
-            kmin = k;
-        }
-    }
-    float second = INFINITY;
-    for (int k = 0; k < N5; k++) {
-        if (k != kmin && sigma[k] < second) {
-            second = sigma[k];
-        }
-    }
     /* As for the full fit: a second near-null direction means the data do not pin even
      * a sphere (a small arc or a plane section). */
-    if (!(second > 0.0f) || !(sigma[kmin] < 0.5f * second)) {
+    float u[N5], sigma_ratio;
+    if (linalg_tri_null_vector(r5, N5, u, &sigma_ratio) != 0) {
+        return CAL_FAIL_NUMERICAL;
+    }
+    if (!(sigma_ratio < ELLIPSOID_MAX_SIGMA_RATIO)) {
         return CAL_FAIL_POOR_COVERAGE;
     }
-    float qa = v[0 * N5 + kmin];
-    vec3f_t b = vec3f(v[1 * N5 + kmin], v[2 * N5 + kmin], v[3 * N5 + kmin]);
-    float d = v[4 * N5 + kmin];
+    float qa = u[0];
+    vec3f_t b = vec3f(u[1], u[2], u[3]);
+    float d = u[4];
     if (!(fabsf(qa) > 1e-12f)) {
         return CAL_FAIL_NOT_ELLIPSOID; /* a plane, not a sphere */
     }
@@ -75,7 +58,7 @@ enum cal_reason ellipsoid_fit_solve_sphere(const struct ellipsoid_acc *acc, floa
     out->field_ut = field;
     out->natural_field_ut = natural;
     out->axis_ratio = 1.0f;
-    out->sigma_ratio = sigma[kmin] / second;
+    out->sigma_ratio = sigma_ratio;
     if (!vec3f_is_finite(out->hard_iron_ut) || !isfinite(natural)) {
         return CAL_FAIL_NUMERICAL;
     }

@@ -60,3 +60,34 @@ int linalg_svd_jacobi(float *a, float *v, float *sigma, int n)
     }
     return (sweep > SVD_MAX_SWEEPS) ? -1 : sweep;
 }
+
+int linalg_tri_null_vector(const float *r_packed, int n, float *v, float *sigma_ratio)
+{
+    float a[LINALG_MAX_N * LINALG_MAX_N], vv[LINALG_MAX_N * LINALG_MAX_N], sigma[LINALG_MAX_N];
+    if (n < 2 || n > LINALG_MAX_N) {
+        return -1;
+    }
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++) {
+            a[i * n + j] = (j >= i) ? r_packed[linalg_tri_index(n, i, j)] : 0.0f;
+        }
+    }
+    if (linalg_svd_jacobi(a, vv, sigma, n) < 0) {
+        return -1;
+    }
+    int kmin = 0;
+    for (int k = 1; k < n; k++) {
+        kmin = (sigma[k] < sigma[kmin]) ? k : kmin;
+    }
+    float second = INFINITY;
+    for (int k = 0; k < n; k++) {
+        if (k != kmin && sigma[k] < second) {
+            second = sigma[k];
+        }
+    }
+    *sigma_ratio = (second > 0.0f) ? sigma[kmin] / second : 1.0f;
+    for (int k = 0; k < n; k++) {
+        v[k] = vv[k * n + kmin];
+    }
+    return 0;
+}

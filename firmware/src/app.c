@@ -18,45 +18,45 @@
  * microsecond must not slip an output by a whole sample. */
 #define SCHEDULE_SLACK_US 500u
 
+/* Validity checks of each record type, as one signature. */
+static int factory_ok(const void *r) { return factory_record_valid(r); }
+static int onsite_ok(const void *r) { return onsite_record_valid(r); }
+static int config_ok(const void *r) { return config_valid(r); }
+
+/* Load a record into *dst only when it is present, of this format, and passes its own
+ * field checks (flash is external input); otherwise *dst keeps its defaults. */
+static enum param_load_status load_checked(const struct hal *hal, enum param_area area, uint16_t kind,
+                                           uint16_t version, void *dst, size_t len, int (*valid)(const void *))
+{
+    union {
+        struct factory_record f;
+        struct onsite_record o;
+        struct config c;
+    } scratch;
+    if (len > sizeof scratch) {
+        return PARAM_CORRUPT;
+    }
+    enum param_load_status st = param_store_load(hal, area, kind, version, &scratch, len);
+    if (st == PARAM_LOADED) {
+        if (!valid(&scratch)) {
+            return PARAM_CORRUPT;
+        }
+        memcpy(dst, &scratch, len);
+    }
+    return st;
+}
+
 static void load_stores(struct app *app)
 {
-    const struct hal *hal = app->hal;
-
     factory_record_nominal(&app->factory);
-    struct factory_record fr;
-    app->factory_status = param_store_load(hal, PARAM_AREA_FACTORY, FACTORY_RECORD_KIND,
-                                           FACTORY_RECORD_VERSION, &fr, sizeof fr);
-    if (app->factory_status == PARAM_LOADED) {
-        if (factory_record_valid(&fr)) {
-            app->factory = fr;
-        } else {
-            app->factory_status = PARAM_CORRUPT;
-        }
-    }
-
     onsite_record_none(&app->onsite);
-    struct onsite_record orec;
-    app->onsite_status = param_store_load(hal, PARAM_AREA_ONSITE, ONSITE_RECORD_KIND,
-                                          ONSITE_RECORD_VERSION, &orec, sizeof orec);
-    if (app->onsite_status == PARAM_LOADED) {
-        if (onsite_record_valid(&orec)) {
-            app->onsite = orec;
-        } else {
-            app->onsite_status = PARAM_CORRUPT;
-        }
-    }
-
     config_defaults(&app->cfg);
-    struct config c;
-    app->cfg_status = param_store_load(hal, PARAM_AREA_CONFIG, CONFIG_RECORD_KIND,
-                                       CONFIG_RECORD_VERSION, &c, sizeof c);
-    if (app->cfg_status == PARAM_LOADED) {
-        if (config_valid(&c)) {
-            app->cfg = c;
-        } else {
-            app->cfg_status = PARAM_CORRUPT;
-        }
-    }
+    app->factory_status = load_checked(app->hal, PARAM_AREA_FACTORY, FACTORY_RECORD_KIND, FACTORY_RECORD_VERSION,
+                                       &app->factory, sizeof app->factory, factory_ok);
+    app->onsite_status = load_checked(app->hal, PARAM_AREA_ONSITE, ONSITE_RECORD_KIND, ONSITE_RECORD_VERSION,
+                                      &app->onsite, sizeof app->onsite, onsite_ok);
+    app->cfg_status = load_checked(app->hal, PARAM_AREA_CONFIG, CONFIG_RECORD_KIND, CONFIG_RECORD_VERSION,
+                                   &app->cfg, sizeof app->cfg, config_ok);
 }
 
 /* $PMCL,BOOT,<version>,CFG,<status>,CAL,<status>,FAC,<status>: says what each store held,

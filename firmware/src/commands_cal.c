@@ -70,18 +70,24 @@ void cal_send_result(struct app *app)
     }
 }
 
-void cal_report_event(struct app *app, enum cal_event ev)
+/* $PMCL,CAL,<word>,<points>,<coverage %>: POINT done, or PROGRESS. */
+static void reply_progress(struct app *app, const char *word)
 {
     struct reply r;
+    reply_begin(&r, "CAL");
+    reply_field(&r, word);
+    reply_field_uint(&r, (uint32_t)cal_session_points(&app->cal));
+    reply_field_fixed(&r, cal_session_coverage_pct(&app->cal), 0);
+    reply_send(app, &r);
+}
+
+void cal_report_event(struct app *app, enum cal_event ev)
+{
     switch (ev) {
     case CAL_EVENT_NONE:
         return;
     case CAL_EVENT_POINT_DONE:
-        reply_begin(&r, "CAL");
-        reply_field(&r, "POINT");
-        reply_field_uint(&r, (uint32_t)cal_session_points(&app->cal));
-        reply_field_fixed(&r, cal_session_coverage_pct(&app->cal), 0);
-        reply_send(app, &r);
+        reply_progress(app, "POINT");
         return;
     case CAL_EVENT_POINT_MOVED:
         reply_error(app, ERR_CAL_FAILED, "MOVED: hold still for 1 s and repeat POINT");
@@ -90,11 +96,7 @@ void cal_report_event(struct app *app, enum cal_event ev)
         reply_error(app, ERR_CAL_FAILED, "POINT_INVALID: sensor data missing");
         return;
     case CAL_EVENT_PROGRESS:
-        reply_begin(&r, "CAL");
-        reply_field(&r, "PROGRESS");
-        reply_field_uint(&r, (uint32_t)cal_session_points(&app->cal));
-        reply_field_fixed(&r, cal_session_coverage_pct(&app->cal), 0);
-        reply_send(app, &r);
+        reply_progress(app, "PROGRESS");
         return;
     case CAL_EVENT_AUTO_END:
         cal_send_result(app);

@@ -39,6 +39,11 @@
  * A full-sphere set gives ~1; a level turn gives ~(noise/field)^2; 0.02 is a ~14 % thick
  * slab, where the out-of-plane terms of the fit are already poorly determined. */
 #define ELLIPSOID_MIN_SPREAD_RATIO 0.02f
+/* The null vector is unique only when the smallest singular value is well below the next
+ * one; at 0.5 the two directions mix by a large angle under noise (the data cover too
+ * little of the surface to pin every term). Above it: POOR_COVERAGE. Shared by the
+ * ellipsoid, sphere and ellipse fits. */
+#define ELLIPSOID_MAX_SIGMA_RATIO 0.5f
 /* W axis ratio beyond this = SOFT_IRON_IMPLAUSIBLE (gains 0.7-1.3 give <= 1.9). */
 #define ELLIPSOID_MAX_AXIS_RATIO 3.0f
 

@@ -34,6 +34,13 @@ void linalg_qr_add_row(float *r_packed, int n, float *row);
  * when it did not converge or met a non-finite value. */
 int linalg_svd_jacobi(float *a, float *v, float *sigma, int n);
 
+/* The least-squares null vector of a packed upper-triangular R factor (n columns): the right
+ * singular vector of its smallest singular value, i.e. the unit v minimising ‖R v‖, and the
+ * ratio of that singular value to the next smallest (< 1; near 1 = v not unique, 1 when the
+ * next one is 0 too). v: n outputs. O(sweeps · n^3), stack ~n^2 floats ×2.
+ * Returns 0, or -1 when the SVD did not converge or met a non-finite value. */
+int linalg_tri_null_vector(const float *r_packed, int n, float *v, float *sigma_ratio);
+
 /* Eigen-decomposition of a symmetric n x n matrix by cyclic Jacobi rotations.
  * a: n*n row-major, destroyed (its diagonal ends up holding the eigenvalues).
  * vec: n*n output, column k is the unit eigenvector of eig[k]. eig: n outputs, ascending.
