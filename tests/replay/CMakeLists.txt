@@ -122,3 +122,8 @@ replay_test(replay_static_per_output_1hz --scenario ${SCN}/static_long.scn --cmd
     --per-output --settle 2 --max-heading 0.03 --max-tilt 0.015)
 replay_test(replay_static_per_output_filter --scenario ${SCN}/static_long.scn --cmd "$PMCL,SET,FILTER,1.0"
     --per-output --settle 11 --max-heading 0.03 --max-tilt 0.015)
+
+# Issue 4: SET,DECL,AUTO against NOAA's official WMM2025 test table, end to end on the wire.
+add_test(NAME replay_decl_auto_noaa
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/decl_auto_test.py $<TARGET_FILE:compass-sim>
+            ${CMAKE_SOURCE_DIR}/examples/example_seed12.log.csv ${CMAKE_SOURCE_DIR}/data/wmm/WMM2025_TEST_VALUES.txt)
