@@ -188,6 +188,11 @@ int sim_run(const struct sim_io *io, const struct sim_options *opt)
     r.io = io;
     log_parser_init(&r.log);
     replay_hal_init(&g_replay, &g_hal, io, opt->stamp);
+    if (io->can_out || io->can_in_line) {
+        /* The flags are accepted (ICD §6) so scripts run unchanged; say plainly that no
+         * frames flow yet rather than leave an empty file to be mistaken for silence. */
+        io->err(io->ctx, "can: CAN (NMEA 2000, ICD 6) is not in this build; --can-in is ignored and --can-out stays empty");
+    }
     int rc = load_state(io);
     if (rc != 0) {
         return rc;
