@@ -17,6 +17,26 @@ static const struct {
                       {"XDR", OUT_XDR}, {"HPR", OUT_HPR}, {"RAW", OUT_RAW}};
 #define SENTENCE_NAME_COUNT (sizeof sentence_names / sizeof sentence_names[0])
 
+/* SET,OUTPUT also takes the full sentence addresses as they appear on the wire. */
+static const struct {
+    const char *name;
+    uint16_t bit;
+} sentence_aliases[] = {{"HCHDG", OUT_HDG}, {"HCHDT", OUT_HDT}, {"HCHDM", OUT_HDM},
+                        {"HCXDR", OUT_XDR}, {"PTNTHPR", OUT_HPR}, {"PMCLRAW", OUT_RAW}};
+
+static uint16_t sentence_bit(const struct args *a, int i)
+{
+    for (unsigned k = 0; k < SENTENCE_NAME_COUNT; k++) {
+        if (arg_is(a, i, sentence_names[k].name)) {
+            return sentence_names[k].bit;
+        }
+        if (arg_is(a, i, sentence_aliases[k].name)) {
+            return sentence_aliases[k].bit;
+        }
+    }
+    return 0;
+}
+
 static void reply_output_list(struct reply *r, uint16_t mask)
 {
     if (mask == 0) {
@@ -114,7 +134,15 @@ static void cmd_get(struct app *app, struct args *a)
 static void set_rate(struct app *app, struct args *a)
 {
     int32_t hz;
-    if (argc_left(a) != 1 || !arg_int(a, 0, &hz) || hz < 1 || hz > 50) {
+    float hz_f;
+    /* "10" or "10.0"; a fractional rate is refused rather than rounded. */
+    if (argc_left(a) == 1 && !arg_int(a, 0, &hz) && arg_float(a, 0, &hz_f) && hz_f >= 1.0f && hz_f <= 50.0f &&
+        hz_f == (float)(int32_t)hz_f) {
+        hz = (int32_t)hz_f;
+    } else if (argc_left(a) != 1 || !arg_int(a, 0, &hz)) {
+        hz = 0;
+    }
+    if (hz < 1 || hz > 50) {
         reply_error(app, ERR_BAD_ARG, "RATE_1_TO_50_HZ");
         return;
     }
@@ -139,15 +167,12 @@ static void set_output(struct app *app, struct args *a)
         mask = 0;
     } else {
         for (int i = 0; i < n; i++) {
-            unsigned k = 0;
-            while (k < SENTENCE_NAME_COUNT && !arg_is(a, i, sentence_names[k].name)) {
-                k++;
-            }
-            if (k == SENTENCE_NAME_COUNT) {
+            uint16_t bit = sentence_bit(a, i);
+            if (bit == 0) {
                 reply_error(app, ERR_BAD_ARG, "UNKNOWN_SENTENCE");
                 return;
             }
-            mask |= sentence_names[k].bit;
+            mask |= bit;
         }
     }
     if (!config_fits_baud(mask, app->cfg.rate_hz, app->cfg.baud)) {

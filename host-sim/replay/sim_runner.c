@@ -83,8 +83,13 @@ static void next_script_event(struct runner *r)
             report(r, "script", r->script_line_no, "time is not a number; line skipped");
             continue;
         }
-        /* The bytes are everything after the one separator, sent exactly, then CR LF. */
-        size_t b = (e < len) ? e + 1 : len;
+        /* The bytes are everything after the separator, sent exactly, then CR LF. Extra
+         * blanks before them are taken as part of the separator: no terminal user means
+         * to start a sentence with a space. */
+        size_t b = e;
+        while (b < len && (line[b] == ' ' || line[b] == '\t')) {
+            b++;
+        }
         r->event.t_s = t;
         memcpy(r->event.bytes, line + b, len - b);
         r->event.bytes[len - b] = '\r';
