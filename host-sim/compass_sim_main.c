@@ -10,6 +10,7 @@
 #include "replay/sim_runner.h"
 
 struct stdio_ctx {
+    /* Every file the run opened, closed by close_all() on every exit path. */
     FILE *log, *script, *can_in;
     FILE *can_out;
     const char *state_path;
@@ -93,6 +94,16 @@ static int state_store(void *ctx, uint32_t off, const uint8_t *data, size_t len)
     return 0;
 }
 
+static void close_all(struct stdio_ctx *c)
+{
+    FILE *files[] = {c->log, c->script, c->can_in, c->can_out, c->state};
+    for (unsigned i = 0; i < sizeof files / sizeof files[0]; i++) {
+        if (files[i]) {
+            fclose(files[i]);
+        }
+    }
+}
+
 static void usage(FILE *f)
 {
     fputs("usage: compass-sim --log LOG.csv [--script SCRIPT] [--state STATE.bin] [--stamp]\n"
@@ -144,19 +155,19 @@ int main(int argc, char **argv)
         } else {
             fprintf(stderr, "compass-sim: unknown or incomplete option '%s'\n", a);
             usage(stderr);
+            close_all(&ctx);
             return 64;
         }
     }
     if (!log_path) {
         fputs("compass-sim: --log is required\n", stderr);
         usage(stderr);
+        close_all(&ctx);
         return 64;
     }
     ctx.log = open_or_die(log_path, "rb", "log");
     int rc = sim_run(&io, &opt);
     fflush(stdout);
-    if (ctx.state) {
-        fclose(ctx.state);
-    }
+    close_all(&ctx);
     return rc;
 }

@@ -25,6 +25,16 @@ _Static_assert(sizeof(struct record_commit) == 8, "commit is one flash double-wo
 
 static size_t round_up(size_t n, size_t unit) { return (n + unit - 1u) / unit * unit; }
 
+/* The geometry comes from the board: a program unit of 1..32 bytes that divides the page,
+ * and the area's two pages inside the flash. Anything else is refused before any
+ * arithmetic depends on it. */
+static int geometry_ok(const struct hal *hal, enum param_area area)
+{
+    const struct hal_nv_geometry *g = &hal->nv;
+    return g->prog_size >= 1u && g->prog_size <= 32u && g->page_size >= 64u && g->page_size % g->prog_size == 0u &&
+           (uint32_t)area + 2u <= g->page_count;
+}
+
 /* What one page holds. */
 struct page_scan {
     int valid;              /* a complete record with a good CRC */
@@ -94,6 +104,9 @@ enum param_load_status param_store_load(const struct hal *hal, enum param_area a
                                         uint16_t kind, uint16_t version, void *payload,
                                         size_t len)
 {
+    if (!geometry_ok(hal, area)) {
+        return PARAM_CORRUPT;
+    }
     struct page_scan s[2];
     scan_page(hal, (uint32_t)area, kind, &s[0]);
     scan_page(hal, (uint32_t)area + 1u, kind, &s[1]);
@@ -133,10 +146,12 @@ static int program_padded(const struct hal *hal, uint32_t addr, const uint8_t *s
 int param_store_save(const struct hal *hal, enum param_area area, uint16_t kind,
                      uint16_t version, const void *payload, size_t len)
 {
+    if (!geometry_ok(hal, area)) {
+        return HAL_EINVAL;
+    }
     const uint32_t psize = hal->nv.page_size;
     size_t body = round_up(len, hal->nv.prog_size);
-    if (hal->nv.prog_size == 0 || hal->nv.prog_size > 32 ||
-        sizeof(struct record_header) + body + sizeof(struct record_commit) > psize) {
+    if (sizeof(struct record_header) + body + sizeof(struct record_commit) > psize) {
         return HAL_ENOSPC;
     }
     struct page_scan s[2];
@@ -170,6 +185,9 @@ int param_store_save(const struct hal *hal, enum param_area area, uint16_t kind,
 
 int param_store_erase(const struct hal *hal, enum param_area area)
 {
+    if (!geometry_ok(hal, area)) {
+        return HAL_EINVAL;
+    }
     int rc = hal->nv_erase(hal->ctx, (uint32_t)area);
     if (rc == HAL_OK) {
         rc = hal->nv_erase(hal->ctx, (uint32_t)area + 1u);
