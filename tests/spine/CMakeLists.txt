@@ -18,3 +18,7 @@ compass_firmware_test(test_log_parser test_log_parser.c)
 target_link_libraries(test_log_parser PRIVATE compass_replay)
 compass_firmware_test(test_status test_status.c)
 target_link_libraries(test_status PRIVATE compass_test_support)
+compass_firmware_test(test_soak test_soak.c)
+target_link_libraries(test_soak PRIVATE compass_test_support)
+# memrchr is a GNU extension of the test host's libc (the firmware does not use it).
+target_compile_definitions(test_soak PRIVATE _GNU_SOURCE)
