@@ -118,6 +118,36 @@ def main():
           and os.path.getsize(p("short.bin")) == 16384,
           "a truncated state file: warned, factory area CORRUPT (nominal used), rewritten to 16 KiB")
 
+    # Random garbage (seeded): never a crash; a header-less file exits 2; garbage rows after
+    # a good header are reported and skipped, and what is sent is still valid NMEA.
+    import random
+    rnd = random.Random(7)
+    for k in range(20):
+        blob = bytes(rnd.randrange(256) for _ in range(rnd.randrange(1, 4000)))
+        open(p("garbage.bin"), "wb").write(blob)
+        r = subprocess.run([sim, "--log", p("garbage.bin")], capture_output=True)
+        if r.returncode not in (0, 2):
+            check(False, f"garbage log {k}: exit {r.returncode}")
+            break
+    else:
+        check(True, "20 random binary logs: no crash (exit 0 or 2)")
+    lines = [rows[1]]
+    t = 0.0
+    for i in range(3000):
+        t += 0.02
+        if rnd.random() < 0.3:
+            fields = [rnd.choice(["", "x", "1e400", "-", "nan", str(rnd.uniform(-1e6, 1e6)), "1,2", "\t"])
+                      for _ in range(rnd.randrange(0, 12))]
+            lines.append(",".join(fields))
+        else:
+            lines.append(f"25.0,{rnd.uniform(-2, 2):.4f},{rnd.uniform(-2, 2):.4f},{rnd.uniform(-2, 2):.4f},"
+                         f"{rnd.uniform(-90, 90):.3f},{rnd.uniform(-90, 90):.3f},{rnd.uniform(-90, 90):.3f},{t:.2f},x")
+    open(p("fuzz.csv"), "w").write("\n".join(lines) + "\n")
+    r = subprocess.run([sim, "--log", p("fuzz.csv")], capture_output=True)
+    out_ok = all(l.startswith(b"$") and l.endswith(b"\r") and len(l) <= 81 for l in r.stdout.split(b"\n")[:-1])
+    check(r.returncode == 0 and out_ok and r.stdout.count(b"\n") > 100,
+          "3000 rows with 30 % garbage: exit 0, every output line a sentence")
+
     print(f"{len(FAILS)} failed")
     return 1 if FAILS else 0
 
