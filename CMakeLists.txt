@@ -11,9 +11,10 @@ set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# Warnings for everything we write. -Wdouble-promotion: the Cortex-M4F FPU is single
+# Warnings for everything we write (-Wconversion included: implicit narrowing on a
+# 32-bit MCU is a bug source). -Wdouble-promotion: the Cortex-M4F FPU is single
 # precision, so an accidental double in calib/ or firmware/ is a silent slowdown.
-set(COMPASS_WARNINGS -Wall -Wextra -Werror -Wshadow -Wdouble-promotion -Wstrict-prototypes
+set(COMPASS_WARNINGS -Wall -Wextra -Werror -Wshadow -Wconversion -Wdouble-promotion -Wstrict-prototypes
     -Wmissing-prototypes -Wno-missing-field-initializers)
 
 # Build id: the git commit, for $PMCL,INFO.
