@@ -1,6 +1,7 @@
 /* SPACE_* calibration pipeline: fit, refine, rotation, checks, quality, eq. 8 params. */
 #include "calib/cal_space.h"
 #include "calib/cal_coverage.h"
+#include "calib/cal_predict.h"
 #include "calib/cal_rotation.h"
 
 #include <math.h>
@@ -20,6 +21,8 @@ void cal_space_options_default(struct cal_space_options *opt)
     opt->min_points = 12;
     opt->recover_rotation = 1;
     opt->refine_iterations = 10;
+    opt->point_noise_ut = 0.0f;
+    opt->max_predicted_error_deg = CAL_MAX_PREDICTED_ERROR_DEG;
     opt->rotation_mag_ut = NULL;
     opt->rotation_acc_g = NULL;
     opt->rotation_n = 0;
@@ -172,9 +175,30 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
         sin_dip = s / (float)n;
         q->dip_deg = asinf(fminf(fmaxf(sin_dip, -1.0f), 1.0f)) * 57.29577951308232f;
     }
-    float horiz = sol.field_ut * sqrtf(fmaxf(1.0f - sin_dip * sin_dip, 1e-4f));
-    q->heading_error_deg = cal_predicted_heading_error_deg(
-        q->residual_rms_ut, n, (use_sphere ? 4 : 9) + (rotation_done ? 3 : 0), horiz);
+    /* Expected heading error from the fit's own covariance (cal_predict.h); where that is
+     * not defined, the residual-only estimate. */
+    float noise_ut = q->residual_rms_ut;
+    if (opt->point_noise_ut > 0.0f && isfinite(opt->point_noise_ut)) {
+        /* The predictor corrects the residual for the fit's degrees of freedom; bring the
+         * known per-point noise to the same footing (|r| of a point ~ one axis' noise). */
+        float np = use_sphere ? 4.0f : 9.0f;
+        float floor_rms = opt->point_noise_ut * sqrtf(fmaxf((float)n - np, 1.0f) / (float)n);
+        noise_ut = fmaxf(noise_ut, floor_rms);
+    }
+    q->heading_error_deg = cal_predict_heading_error_deg(&sol, mag_ut, n, noise_ut, q->dip_deg, use_sphere);
+    if (!isfinite(q->heading_error_deg)) {
+        float horiz = sol.field_ut * sqrtf(fmaxf(1.0f - sin_dip * sin_dip, 1e-4f));
+        q->heading_error_deg = cal_predicted_heading_error_deg(
+            q->residual_rms_ut, n, (use_sphere ? 4 : 9) + (rotation_done ? 3 : 0), horiz);
+    }
+
+    float horiz_ut = sol.field_ut * cosf(q->dip_deg * 0.017453292519943295f);
+    float noise_deg = (horiz_ut > 0.0f) ? 57.29577951308232f * noise_ut / horiz_ut : INFINITY;
+    if (q->heading_error_deg > opt->max_predicted_error_deg &&
+        q->heading_error_deg > CAL_MAX_GEOMETRY_DILUTION * noise_deg) {
+        /* Fits the points, but the points do not pin it: refuse rather than mislead. */
+        return fail(out, CAL_FAIL_POOR_COVERAGE);
+    }
 
     out->hard_iron_ut = sol.hard_iron_ut;
     out->soft_w = sol.w;

@@ -87,6 +87,8 @@ static enum cal_event finish_capture(struct cal_session *s, const mat3f_t *mount
         return CAL_EVENT_POINT_INVALID;
     }
     s->ref_heading_deg[s->points.n - 1] = c->has_ref ? c->ref_heading_deg : NAN;
+    /* The capture's own noise: the variance of its mean, per axis. */
+    s->point_var_sum_ut2 += (c->m2_mag.x + c->m2_mag.y + c->m2_mag.z) / (3.0f * (float)(c->n - 1) * (float)c->n);
     if (c->has_ref) {
         s->ref_count++;
     }
@@ -245,6 +247,9 @@ enum cal_reason cal_session_end(struct cal_session *s, const mat3f_t *mount)
         opt.expected_field_ut = s->expected_field_ut;
         /* ICD: SPACE_POINTS needs 12 points; continuous rotation many more samples. */
         opt.min_points = (s->mode == ONSITE_SPACE_POINTS) ? 12 : 30;
+        if (s->mode == ONSITE_SPACE_POINTS && s->points.n > 0) {
+            opt.point_noise_ut = sqrtf(s->point_var_sum_ut2 / (float)s->points.n);
+        }
         if (s->mode == ONSITE_SPACE_ROTATION) {
             opt.rotation_mag_ut = s->still.mag_ut;
             opt.rotation_acc_g = s->still.acc_g;

@@ -7,6 +7,7 @@
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -124,12 +125,78 @@ static void test_small_cap_falls_back_to_sphere(void **state)
     assert_true(hard_iron_error(&sc, &res) < 0.5);
 }
 
+/* The predicted heading error follows the geometry, not just the residual: 12 random
+ * points within ±45° of level fit as tightly as 12 well-spread ones but pin the soft iron
+ * far less. The solver says so in its prediction, and refuses (POOR_COVERAGE) the sets
+ * whose prediction exceeds CAL_MAX_PREDICTED_ERROR_DEG instead of returning a correction
+ * that can be degrees off. */
+static void test_predicted_error_follows_geometry(void **state)
+{
+    (void)state;
+    static struct space_case sc;
+    struct synth_rng rng;
+    const double gains[3] = {1.04, 0.96, 1.01}, h[3] = {12.0, -20.0, 6.0};
+    const double noise_ut = 0.02;
+    double wide_pred = 0.0, wide_act = 0.0, narrow_pred_min = 1e9;
+    int refused = 0, accepted = 0;
+    for (int k = 0; k < 2; k++) {
+        for (int trial = 0; trial < 20; trial++) {
+            synth_seed(&rng, 100u + (unsigned)trial);
+            set_distortion(&sc.d, gains, h, noise_ut);
+            if (k == 0) {
+                space_case_icosa(&sc, &rng, 0.0002, 0);
+            } else {
+                make_case(&sc, &rng, 12, 45.0);
+            }
+            struct cal_result res;
+            struct cal_space_options opt;
+            cal_space_options_default(&opt);
+            opt.recover_rotation = 0;
+            opt.point_noise_ut = (float)noise_ut;
+            enum cal_reason why = cal_space_solve(&sc.acc, sc.buf.mag_ut, sc.buf.acc_g, sc.buf.n, &opt, &res);
+            struct heading_errors he = {0};
+            if (why == CAL_OK) {
+                heading_error_grid_params(&sc.d, &res.params, &he);
+            }
+            if (getenv("PREDICT_TRACE")) {
+                print_message("    %s trial %d: %s predicted %.3f actual rms %.3f max %.3f\n", k ? "narrow" : "wide",
+                              trial, cal_reason_name(why), res.quality.heading_error_deg, he.tilt_rms_deg,
+                              he.tilt_max_deg);
+            }
+            if (k == 0) {
+                assert_int_equal(why, CAL_OK);
+                wide_pred += res.quality.heading_error_deg * res.quality.heading_error_deg;
+                wide_act += he.tilt_rms_deg * he.tilt_rms_deg;
+                continue;
+            }
+            if (why == CAL_FAIL_POOR_COVERAGE) {
+                refused++;
+                continue;
+            }
+            assert_int_equal(why, CAL_OK);
+            accepted++;
+            narrow_pred_min = fmin(narrow_pred_min, res.quality.heading_error_deg);
+            /* Accepted: the prediction is within the limit and the truth within reach of it. */
+            assert_true(res.quality.heading_error_deg <= CAL_MAX_PREDICTED_ERROR_DEG);
+            assert_true(he.tilt_rms_deg < 3.0 * CAL_MAX_PREDICTED_ERROR_DEG);
+        }
+    }
+    wide_pred = sqrt(wide_pred / 20.0);
+    wide_act = sqrt(wide_act / 20.0);
+    print_message("  wide: predicted %.4f / actual %.4f deg RMS; narrow: %d accepted (predicted >= %.3f), %d refused\n",
+                  wide_pred, wide_act, accepted, narrow_pred_min, refused);
+    assert_true(wide_pred > 0.5 * wide_act && wide_pred < 2.0 * wide_act);
+    assert_true(refused >= 1 && accepted >= 1);
+    assert_true(narrow_pred_min > 2.0 * wide_pred);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_pure_hard_iron_picks_sphere),
         cmocka_unit_test(test_soft_iron_keeps_ellipsoid),
         cmocka_unit_test(test_small_cap_falls_back_to_sphere),
+        cmocka_unit_test(test_predicted_error_follows_geometry),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

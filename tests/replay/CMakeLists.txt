@@ -127,3 +127,7 @@ replay_test(replay_static_per_output_filter --scenario ${SCN}/static_long.scn --
 add_test(NAME replay_decl_auto_noaa
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/decl_auto_test.py $<TARGET_FILE:compass-sim>
             ${CMAKE_SOURCE_DIR}/examples/example_seed12.log.csv ${CMAKE_SOURCE_DIR}/data/wmm/WMM2025_TEST_VALUES.txt)
+
+# 12 points with only ±30° of tilt: accepted, with a larger (and predicted) error.
+replay_test(replay_cal_space_points_moderate_tilt --scenario ${SCN}/space12_moderate.scn
+    --session SPACE_POINTS:0:12 --eval-from 12 --max-heading 0.5)

@@ -29,6 +29,18 @@ struct cal_space_options {
      * the moments a hand-held board was not accelerating); NULL: the refinement points.
      * With fewer than CAL_ROTATION_MIN_POINTS of them the rotation is left unobserved
      * (identity, quality.rotation_observed = 0) instead of failing the solve. */
+    /* Known noise of one retained point (µT, per axis), e.g. the standard error of a 1 s
+     * capture; 0 when unknown. The predicted heading error uses the larger of this and the
+     * residual's estimate (with 12 points and 9 terms the residual has 3 degrees of freedom
+     * and alone is a poor estimate of the noise). */
+    float point_noise_ut;
+    /* A solve whose predicted heading error exceeds this (deg, 1-σ RMS) is refused with
+     * POOR_COVERAGE when the geometry is the cause (the prediction is more than
+     * CAL_MAX_GEOMETRY_DILUTION times one reading's noise-limited heading error σ/H): the
+     * attitudes do not pin the correction and more of them would. A large prediction that
+     * is the noise's own (weak horizontal field, noisy sensor) is reported, not refused:
+     * nothing the operator does would improve it. Default CAL_MAX_PREDICTED_ERROR_DEG. */
+    float max_predicted_error_deg;
     const vec3f_t *rotation_mag_ut;
     const vec3f_t *rotation_acc_g;
     int rotation_n;
@@ -37,6 +49,11 @@ struct cal_space_options {
 /* The full (soft-iron) model is used only when its residual RMS is at most the sphere
  * model's divided by this: otherwise the 5 extra terms are fitting noise. */
 #define CAL_SOFT_IRON_MIN_GAIN 2.0f
+
+#define CAL_MAX_PREDICTED_ERROR_DEG 1.0f
+/* Well-spread points give a prediction of about sqrt(p/N)·σ/H (≈ 0.9 σ/H for 12 points);
+ * five times that is a geometry that leaves most of the correction to chance. */
+#define CAL_MAX_GEOMETRY_DILUTION 5.0f
 
 /* Fewest separate rotation points the rotation step is attempted with. */
 #define CAL_ROTATION_MIN_POINTS 8

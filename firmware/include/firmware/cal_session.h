@@ -91,6 +91,7 @@ struct cal_session {
     struct cal_point_buffer still;
     struct cal_capture capture;
     float ref_heading_deg[CAL_POINT_BUFFER_MAX];
+    float point_var_sum_ut2;     /* Σ over accepted captures of the per-axis variance of the mean */
     int ref_count;
     vec3f_t last_accepted_mag;
     int have_last_accepted;

@@ -1,0 +1,28 @@
+/*
+ * cal_predict.h — the heading error a space calibration should be expected to leave, from
+ * its parameter covariance rather than from the residual alone.
+ *
+ * The residual RMS says how well the points lie on the fitted surface; it does not say how
+ * well the points pin the surface down. Twelve points all within ±30° of level fit their
+ * ellipsoid to a few nT and still leave a few tenths of a degree of heading error at 45°
+ * of tilt. So: Cov(p) = σ²·(JᵀJ)⁻¹ of the geometric fit (p: hard iron and the symmetric
+ * soft iron, or hard iron and scale for the sphere), propagated to the heading over a
+ * standard set of attitudes (every 30° of heading at level, at 45° pitch and at 45° roll),
+ * gives the predicted 1-σ RMS heading error.
+ */
+#ifndef CALIB_CAL_PREDICT_H
+#define CALIB_CAL_PREDICT_H
+
+#include "calib/ellipsoid_fit.h"
+#include "calib/vec3.h"
+
+/* Predicted 1-σ RMS heading error (deg) of solution sol fitted to the n retained points
+ * m_ut with residual RMS residual_rms_ut, in a field of dip dip_deg. sphere_model: the
+ * 4-parameter model (W a multiple of I) instead of the 9-parameter one.
+ * O(n·p² + 36·p·(p + heading)) flops, p ≤ 9; stack ~1 KB; no memory.
+ * Returns NAN when n does not exceed the parameter count, or the normal matrix is not
+ * positive definite (the points do not determine the parameters). */
+float cal_predict_heading_error_deg(const struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n,
+                                    float residual_rms_ut, float dip_deg, int sphere_model);
+
+#endif /* CALIB_CAL_PREDICT_H */

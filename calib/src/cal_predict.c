@@ -1,0 +1,157 @@
+#include "calib/cal_predict.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "calib/attitude.h"
+#include "calib/linalg.h"
+
+#define DEG_TO_RAD 0.017453292519943295f
+#define MAX_P 9
+
+/* Parameters: p[0..2] hard iron; full model p[3..8] = W xx yy zz xy xz yz; sphere p[3] = the
+ * common diagonal of W. */
+static void params_of(const struct ellipsoid_solution *sol, int sphere, float *p)
+{
+    const float (*w)[3] = sol->w.m;
+    p[0] = sol->hard_iron_ut.x;
+    p[1] = sol->hard_iron_ut.y;
+    p[2] = sol->hard_iron_ut.z;
+    if (sphere) {
+        p[3] = w[0][0];
+    } else {
+        p[3] = w[0][0];
+        p[4] = w[1][1];
+        p[5] = w[2][2];
+        p[6] = w[0][1];
+        p[7] = w[0][2];
+        p[8] = w[1][2];
+    }
+}
+
+static void model_of(const float *p, int sphere, vec3f_t *h, mat3f_t *w)
+{
+    *h = vec3f(p[0], p[1], p[2]);
+    if (sphere) {
+        mat3f_t s = {{{p[3], 0.0f, 0.0f}, {0.0f, p[3], 0.0f}, {0.0f, 0.0f, p[3]}}};
+        *w = s;
+    } else {
+        mat3f_t s = {{{p[3], p[6], p[7]}, {p[6], p[4], p[8]}, {p[7], p[8], p[5]}}};
+        *w = s;
+    }
+}
+
+/* d r / d p of r = |W(m − h)| at one point. */
+static void residual_gradient(const float *p, int sphere, vec3f_t m, float *g)
+{
+    vec3f_t h;
+    mat3f_t w;
+    model_of(p, sphere, &h, &w);
+    vec3f_t d = vec3f_sub(m, h);
+    vec3f_t c = mat3f_mul_vec(&w, d);
+    float len = vec3f_norm(c);
+    vec3f_t u = (len > 0.0f) ? vec3f_scale(c, 1.0f / len) : vec3f(0.0f, 0.0f, 0.0f);
+    vec3f_t dh = vec3f_scale(mat3f_tmul_vec(&w, u), -1.0f);
+    g[0] = dh.x;
+    g[1] = dh.y;
+    g[2] = dh.z;
+    if (sphere) {
+        g[3] = vec3f_dot(u, d);
+    } else {
+        g[3] = u.x * d.x;
+        g[4] = u.y * d.y;
+        g[5] = u.z * d.z;
+        g[6] = u.x * d.y + u.y * d.x;
+        g[7] = u.x * d.z + u.z * d.x;
+        g[8] = u.y * d.z + u.z * d.y;
+    }
+}
+
+/* Heading the correction p gives for the reading m at gravity g. */
+static float heading_with(const float *p, int sphere, vec3f_t m, vec3f_t g)
+{
+    vec3f_t h;
+    mat3f_t w;
+    model_of(p, sphere, &h, &w);
+    struct attitude att;
+    attitude_compute(g, mat3f_mul_vec(&w, vec3f_sub(m, h)), &att);
+    return att.heading_deg;
+}
+
+float cal_predict_heading_error_deg(const struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n,
+                                    float residual_rms_ut, float dip_deg, int sphere_model)
+{
+    const int np = sphere_model ? 4 : 9;
+    if (n <= np || !isfinite(residual_rms_ut) || !isfinite(dip_deg)) {
+        return NAN;
+    }
+    float p[MAX_P];
+    params_of(sol, sphere_model, p);
+
+    /* Normal matrix JᵀJ of the geometric fit. */
+    float jtj[MAX_P * MAX_P];
+    memset(jtj, 0, sizeof jtj);
+    for (int i = 0; i < n; i++) {
+        float g[MAX_P];
+        residual_gradient(p, sphere_model, m_ut[i], g);
+        for (int a = 0; a < np; a++) {
+            for (int b = 0; b < np; b++) {
+                jtj[a * np + b] += g[a] * g[b];
+            }
+        }
+    }
+    /* Noise from the residual, corrected for the degrees of freedom the fit absorbed. */
+    float sigma2 = residual_rms_ut * residual_rms_ut * (float)n / (float)(n - np);
+
+    /* Test attitudes: the world field from the solution's own field and dip; each reading
+     * is what the solved distortion would give, m = W⁻¹·b + h. */
+    mat3f_t winv;
+    if (!mat3f_inverse(&sol->w, &winv, 1e-6f)) {
+        return NAN;
+    }
+    const float f = sol->field_ut, cd = cosf(dip_deg * DEG_TO_RAD), sd = sinf(dip_deg * DEG_TO_RAD);
+    static const float tilts[3][2] = {{0.0f, 0.0f}, {45.0f, 0.0f}, {0.0f, 45.0f}};
+    float var_sum = 0.0f;
+    int count = 0;
+    for (int t = 0; t < 3; t++) {
+        float cp = cosf(tilts[t][0] * DEG_TO_RAD), sp = sinf(tilts[t][0] * DEG_TO_RAD);
+        float cr = cosf(tilts[t][1] * DEG_TO_RAD), sr = sinf(tilts[t][1] * DEG_TO_RAD);
+        for (int k = 0; k < 12; k++) {
+            float psi = (float)k * 30.0f * DEG_TO_RAD, cy = cosf(psi), sy = sinf(psi);
+            /* Body = (Rz(ψ)·Ry(θ)·Rx(φ))ᵀ·NED for the field (f cd, 0, f sd) and gravity. */
+            vec3f_t n1 = vec3f(cy * f * cd, -sy * f * cd, f * sd);             /* Rzᵀ */
+            vec3f_t n2 = vec3f(cp * n1.x - sp * n1.z, n1.y, sp * n1.x + cp * n1.z); /* Ryᵀ */
+            vec3f_t b = vec3f(n2.x, cr * n2.y + sr * n2.z, -sr * n2.y + cr * n2.z); /* Rxᵀ */
+            vec3f_t g = vec3f(-sp, cp * sr, cp * cr);
+            vec3f_t m = vec3f_add(mat3f_mul_vec(&winv, b), sol->hard_iron_ut);
+            float h0 = heading_with(p, sphere_model, m, g);
+            /* Heading gradient by central differences, scaled to each parameter. */
+            float grad[MAX_P];
+            for (int a = 0; a < np; a++) {
+                float step = (a < 3) ? 1e-3f * f : 1e-3f * fabsf(p[3]);
+                float q[MAX_P];
+                memcpy(q, p, sizeof q);
+                q[a] = p[a] + step;
+                float hp = heading_with(q, sphere_model, m, g);
+                q[a] = p[a] - step;
+                float hm = heading_with(q, sphere_model, m, g);
+                grad[a] = angle_wrap_180(hp - hm) / (2.0f * step);
+            }
+            (void)h0;
+            /* gᵀ·(JᵀJ)⁻¹·g: solve (JᵀJ)·x = g by Cholesky on a copy. */
+            float a_copy[MAX_P * MAX_P], x[MAX_P];
+            memcpy(a_copy, jtj, sizeof a_copy);
+            memcpy(x, grad, sizeof x);
+            if (linalg_cholesky_solve(a_copy, x, np) != 0) {
+                return NAN;
+            }
+            float quad = 0.0f;
+            for (int a = 0; a < np; a++) {
+                quad += grad[a] * x[a];
+            }
+            var_sum += sigma2 * quad;
+            count++;
+        }
+    }
+    return sqrtf(var_sum / (float)count);
+}
