@@ -108,6 +108,8 @@ def main():
     ap.add_argument("--until", type=float, default=1e18)
     ap.add_argument("--settle", type=float, default=0.5, help="seconds skipped at hold start")
     ap.add_argument("--true-heading", action="store_true")
+    ap.add_argument("--offset", type=float, default=0.0,
+                    help="deg added to the reference heading (a lubber-line offset the device was told about)")
     ap.add_argument("--per-output", action="store_true",
                     help="errors of every output sentence, not of the hold mean")
     ap.add_argument("--title", default="")
@@ -124,7 +126,7 @@ def main():
         sel = [o for o in out if h["t0"] + a.settle <= o[0] <= h["t1"]]
         if not sel:
             continue
-        ref = h["ht"] if a.true_heading else h["hm"]
+        ref = ((h["ht"] if a.true_heading else h["hm"]) + a.offset) % 360.0
         heads = [o[1] for o in sel if o[1] is not None]
         pitch = sum(o[2] for o in sel) / len(sel)
         roll = circ_mean([o[3] for o in sel])

@@ -70,16 +70,31 @@ static enum cal_reason circle_solve(struct cal_session *s)
                                   &s->result);
 }
 
-/* PLANE_POINTS with reference headings: the classical deviation curve on the headings the
- * factory-corrected sensor gives (it replaces the field correction). */
+/* PLANE_POINTS with reference headings. With 5 or more points the field is corrected first
+ * (the 2-D fit, exact for hard and soft iron at level); the deviation curve then carries
+ * only what no field correction can see, the constant mounting offset A, and what is left.
+ * With 4 points (or when the 2-D fit is not possible) the curve carries everything: the
+ * classical compass swing on the factory-corrected headings. */
 static enum cal_reason deviation_solve(struct cal_session *s)
 {
     float measured[CAL_POINT_BUFFER_MAX];
     struct cal_quality *q = &s->result.quality;
+    onsite_params_identity(&s->result.params);
+    if (s->points.n >= 5) {
+        static struct cal_result field_fit; /* large: kept off the stack */
+        struct cal_plane_options opt;
+        plane_options(s, &opt);
+        if (cal_plane_points_solve(s->points.mag_ut, s->points.acc_g, s->points.n, &opt, &field_fit) == CAL_OK) {
+            s->result.params = field_fit.params;
+            q->residual_rms_ut = field_fit.quality.residual_rms_ut;
+            q->residual_pct = field_fit.quality.residual_pct;
+        }
+    }
     float field_sum = 0.0f;
     for (int i = 0; i < s->points.n; i++) {
+        vec3f_t m = onsite_apply(&s->result.params, s->points.mag_ut[i]);
         struct attitude att;
-        attitude_compute(s->points.acc_g[i], s->points.mag_ut[i], &att);
+        attitude_compute(s->points.acc_g[i], m, &att);
         if (fabsf(att.pitch_deg) > CAL_PLANE_TILT_LIMIT_DEG || fabsf(att.roll_deg) > CAL_PLANE_TILT_LIMIT_DEG) {
             return CAL_FAIL_NOT_LEVEL;
         }
@@ -87,7 +102,7 @@ static enum cal_reason deviation_solve(struct cal_session *s)
             return CAL_FAIL_INVALID_INPUT;
         }
         measured[i] = att.heading_deg;
-        field_sum += vec3f_norm(s->points.mag_ut[i]);
+        field_sum += vec3f_norm(m);
     }
     float rms = NAN;
     enum cal_reason why = cal_deviation_fit(measured, s->ref_heading_deg, s->points.n, &s->deviation, &rms);
@@ -95,7 +110,6 @@ static enum cal_reason deviation_solve(struct cal_session *s)
     q->level_only = 1;
     q->heading_error_deg = rms;
     q->field_ut = s->points.n ? field_sum / (float)s->points.n : 0.0f;
-    onsite_params_identity(&s->result.params);
     return why;
 }
 

@@ -98,8 +98,17 @@ replay_test(replay_cal_plane_circle_too_fast --scenario ${SCN}/plane_circle_fast
     --session PLANE_CIRCLE:0:2:FAIL-TOO_FAST)
 replay_test(replay_cal_plane_points --scenario ${SCN}/plane_points_eval.scn --session PLANE_POINTS:0:8
     --eval-from 8 --max-heading 0.3)
+# With reference bearings the constant mounting (lubber-line) offset is removed too: the
+# bearings are 2.5° off the compass's own X axis and the output follows the bearings...
 replay_test(replay_cal_plane_points_reference --scenario ${SCN}/plane_points_eval.scn
-    --session PLANE_POINTS:0:8:ref --eval-from 8 --max-heading 0.3)
+    --session PLANE_POINTS:0:8:ref --ref-offset 2.5 --eval-from 8 --max-heading 0.05)
+# ... which no field-only calibration can do.
+add_test(NAME replay_cal_plane_points_offset_needs_reference
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/replay_case.py
+            --sim $<TARGET_FILE:compass-sim> --gen $<TARGET_FILE:scenario-gen>
+            --scenario ${SCN}/plane_points_eval.scn --session PLANE_POINTS:0:8 --ref-offset 2.5 --eval-from 8
+            --max-heading 0.3)
+set_tests_properties(replay_cal_plane_points_offset_needs_reference PROPERTIES WILL_FAIL TRUE)
 replay_test(replay_cal_plane_points_bunched --scenario ${SCN}/plane_points_eval.scn
     --session PLANE_POINTS:0:4:ref:FAIL-POOR_COVERAGE)
 

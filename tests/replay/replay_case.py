@@ -63,6 +63,9 @@ def main():
                          "continuous modes run from the first hold's start to the last hold's end; "
                          "EXPECT is OK (default) or FAIL-<REASON>; ref: POINT with the hold's heading; "
                          "auto: no END (PLANE_CIRCLE ends itself after the full turn)")
+    ap.add_argument("--ref-offset", type=float, default=0.0,
+                    help="deg added to the POINT reference headings and to the evaluation's reference "
+                         "(the carrier's lubber line is that far from the compass's X axis)")
     ap.add_argument("--expect-reply", action="append", default=[],
                     help="a substring that must appear in some output line")
     ap.add_argument("--eval-from", type=int, default=0, help="first hold index evaluated")
@@ -105,7 +108,7 @@ def main():
                 t = start
                 for h in sel:
                     t = float(h["t_start_s"]) + 0.5
-                    ref = f",{float(h['heading_mag_deg']) % 360:.2f}" if use_ref else ""
+                    ref = f",{(float(h['heading_mag_deg']) + a.ref_offset) % 360:.2f}" if use_ref else ""
                     f.write(f"{t:.3f} $PMCL,CAL,POINT{ref}\n")
                 end = t + 1.2
             else:
@@ -176,6 +179,8 @@ def main():
         rep.append(f"--settle={a.settle}")
     if a.true_heading:
         rep.append("--true-heading")
+    if a.ref_offset:
+        rep.append(f"--offset={a.ref_offset}")
     return subprocess.run(rep).returncode
 
 
