@@ -335,7 +335,12 @@ static void cmd_info(struct app *app, struct args *a)
 void commands_handle_line(struct app *app, const char *line)
 {
     struct nmea_fields f;
-    switch (nmea_split(line, strlen(line), &f)) {
+    /* Trailing blanks (a terminal or an editor adds them) are not part of the sentence. */
+    size_t len = strlen(line);
+    while (len > 0 && (line[len - 1] == ' ' || line[len - 1] == '\t')) {
+        len--;
+    }
+    switch (nmea_split(line, len, &f)) {
     case NMEA_PARSE_OK:
         break;
     case NMEA_PARSE_NOT_SENTENCE:
