@@ -65,6 +65,26 @@ static float total_std(vec3f_t m2, int n)
     return (n > 1) ? sqrtf((m2.x + m2.y + m2.z) / (float)(n - 1)) : 0.0f;
 }
 
+/* Angle between two vectors (deg), by atan2 of |a×b| and a·b: accurate for small angles. */
+static float angle_between_deg(vec3f_t a, vec3f_t b)
+{
+    return atan2f(vec3f_norm(vec3f_cross(a, b)), vec3f_dot(a, b)) * RAD_TO_DEG;
+}
+
+/* The drift a still board can show between the two half-means through noise alone: 4 σ of
+ * the angle between them (two perpendicular axes, each half-mean's variance σ²/n_half), and
+ * never below CAL_MOVE_MAX_DEG. */
+static float drift_limit_deg(vec3f_t m2, int n, int first_n, vec3f_t mean)
+{
+    float var_axis = (m2.x + m2.y + m2.z) / (3.0f * (float)(n - 1));
+    float len = vec3f_norm(mean);
+    if (!(len > 0.0f) || n < 2 || first_n < 1 || first_n >= n) {
+        return CAL_MOVE_MAX_DEG;
+    }
+    float sigma_rad = sqrtf(2.0f * var_axis * (1.0f / (float)first_n + 1.0f / (float)(n - first_n))) / len;
+    return fmaxf(CAL_MOVE_MAX_DEG, 4.0f * sigma_rad * RAD_TO_DEG);
+}
+
 static enum cal_event finish_capture(struct cal_session *s, const mat3f_t *mount)
 {
     struct cal_capture *c = &s->capture;
@@ -75,6 +95,18 @@ static enum cal_event finish_capture(struct cal_session *s, const mat3f_t *mount
     float field = vec3f_norm(c->mean_mag);
     if (total_std(c->m2_acc, c->n) > CAL_MOVE_ACC_STD_G || total_std(c->m2_mag, c->n) > CAL_MOVE_MAG_STD_FRAC * field) {
         return CAL_EVENT_POINT_MOVED;
+    }
+    /* Drift: second-half mean = (n·mean − first-half sum)/(n − first_n). */
+    int second_n = c->n - c->first_n;
+    if (c->first_n > 0 && second_n > 0) {
+        vec3f_t mag2 = vec3f_scale(vec3f_sub(vec3f_scale(c->mean_mag, (float)c->n), c->first_mag), 1.0f / (float)second_n);
+        vec3f_t acc2 = vec3f_scale(vec3f_sub(vec3f_scale(c->mean_acc, (float)c->n), c->first_acc), 1.0f / (float)second_n);
+        vec3f_t mag1 = vec3f_scale(c->first_mag, 1.0f / (float)c->first_n);
+        vec3f_t acc1 = vec3f_scale(c->first_acc, 1.0f / (float)c->first_n);
+        if (angle_between_deg(mag1, mag2) > drift_limit_deg(c->m2_mag, c->n, c->first_n, c->mean_mag) ||
+            angle_between_deg(acc1, acc2) > drift_limit_deg(c->m2_acc, c->n, c->first_n, c->mean_acc)) {
+            return CAL_EVENT_POINT_MOVED;
+        }
     }
     if (s->mode == ONSITE_PLANE_POINTS) {
         /* Plane points live in the carrier frame, where "level" is defined. */
@@ -158,6 +190,11 @@ enum cal_event cal_session_sample(struct cal_session *s, uint64_t t_us, vec3f_t 
         c->n++;
         welford(&c->mean_mag, &c->m2_mag, c->n, mag_ut);
         welford(&c->mean_acc, &c->m2_acc, c->n, acc_g);
+        if (t_us < c->t_start_us + CAL_POINT_CAPTURE_US / 2u) {
+            c->first_mag = vec3f_add(c->first_mag, mag_ut);
+            c->first_acc = vec3f_add(c->first_acc, acc_g);
+            c->first_n++;
+        }
         return CAL_EVENT_NONE;
     }
     if (s->mode == ONSITE_SPACE_ROTATION) {

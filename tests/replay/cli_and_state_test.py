@@ -81,6 +81,22 @@ def main():
     rc, out, _ = run(sim, "--log", p("cal.csv"), "--script", p("moved.txt"))
     check("$PMCL,ERR,10,MOVED" in out, "POINT during a move: ERR,10,MOVED")
 
+    # A steady turn of 5°/s during a capture is movement too; noise alone (500 nT, 5 mg) or
+    # a light hand tremor (0.2° at 2 Hz) is not.
+    def capture(name, lines):
+        cmd = [gen, "--log", p(name + ".csv")]
+        for l in ["rate_hz 50", "field 50 60 0"] + lines:
+            cmd += ["--line", l]
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        open(p(name + ".txt"), "w").write("0.1 $PMCL,CAL,START,SPACE_POINTS\n2.5 $PMCL,CAL,POINT\n")
+        return run(sim, "--log", p(name + ".csv"), "--script", p(name + ".txt"))[1]
+    out = capture("slow", ["noise 20 0.2 0", "hold 0 0 0 2", "turn 6 5"])
+    check("$PMCL,ERR,10,MOVED" in out, "a 5 deg/s turn during POINT: MOVED")
+    out = capture("noisy", ["noise 500 5 0", "hold 0 0 0 5"])
+    check("$PMCL,CAL,POINT,1," in out, "a still board with a noisy sensor (500 nT, 5 mg): POINT accepted")
+    out = capture("tremor", ["noise 20 0.2 0", "wobble 0.2 2 5", "hold 0 0 0 5"])
+    check("$PMCL,CAL,POINT,1," in out, "a hand-held board with 0.2 deg tremor: POINT accepted")
+
     # Power cycles with --state: calibration and configuration survive; corruption is
     # reported and the defaults are used.
     holds = [l.split(",") for l in open(p("holds.csv")).read().splitlines()[1:]]

@@ -28,10 +28,13 @@ enum cal_session_state {
 
 /* POINT capture: the next CAL_POINT_CAPTURE_US of samples are averaged. */
 #define CAL_POINT_CAPTURE_US 1000000u
-/* Movement limits during a capture (standard deviation): 0.01 g of accelerometer is
- * ~0.6° of tilt; 1 % of the field is ~0.6° of direction. Sensor noise is 10-50× below. */
-#define CAL_MOVE_ACC_STD_G 0.01f
-#define CAL_MOVE_MAG_STD_FRAC 0.01f
+/* Movement during a capture: the board moved when the mean direction of the second half
+ * second differs from the first half's by more than CAL_MOVE_MAX_DEG, or by more than 4 σ of
+ * what the capture's own noise lets the half-means wander (a drift, not noise), or when the
+ * readings scatter beyond what any usable sensor's noise does (shaking). */
+#define CAL_MOVE_MAX_DEG 0.5f
+#define CAL_MOVE_ACC_STD_G 0.03f
+#define CAL_MOVE_MAG_STD_FRAC 0.03f
 /* Fewest samples a 1 s capture must hold (a 10 Hz sensor at minimum). */
 #define CAL_POINT_MIN_SAMPLES 5
 /* Space rotation: accept a sample when the field direction moved this far since the last
@@ -59,6 +62,8 @@ struct cal_capture {
     int n;
     vec3f_t mean_mag, m2_mag;   /* Welford mean and sum of squared deviations per axis */
     vec3f_t mean_acc, m2_acc;
+    vec3f_t first_mag, first_acc;   /* sums over the first half of the capture */
+    int first_n;
     int has_ref;
     float ref_heading_deg;
 };
