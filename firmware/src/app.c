@@ -125,7 +125,7 @@ static void process_sample(struct app *app, const struct hal_sample *s)
     p->t_us = s->t_us;
     p->raw_mag_ut = vec3f(s->mag_ut[0], s->mag_ut[1], s->mag_ut[2]);
     p->raw_acc_g = vec3f(s->acc_g[0], s->acc_g[1], s->acc_g[2]);
-    p->temp_c = (s->flags & HAL_SAMPLE_TEMP_OK) ? s->temp_c : 0.0f;
+    p->temp_c = ((s->flags & HAL_SAMPLE_TEMP_OK) && isfinite(s->temp_c)) ? s->temp_c : 0.0f;
     p->status_bits = 0;
 
     const int mag_ok = (s->flags & HAL_SAMPLE_MAG_OK) && vec3f_is_finite(p->raw_mag_ut);
@@ -182,7 +182,10 @@ static void process_sample(struct app *app, const struct hal_sample *s)
         int heading_ok = !(att.flags & ATT_HEADING_UNDEFINED);
         output_accum_add_attitude(&app->accum, p->heading_deg, heading_ok, p->pitch_deg, p->roll_deg);
     }
-    output_accum_add_raw(&app->accum, p->raw_mag_ut, p->raw_acc_g, p->temp_c);
+    if (mag_ok && acc_ok) {
+        /* RAW carries readings, never a NaN turned into a clamped number. */
+        output_accum_add_raw(&app->accum, p->raw_mag_ut, p->raw_acc_g, p->temp_c);
+    }
     app->accum.flags_or |= p->status_bits;
 }
 

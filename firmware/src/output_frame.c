@@ -42,6 +42,7 @@ int output_accum_mean(const struct output_accum *a, struct output_frame *f)
         f->raw_mag_ut = vec3f_scale(a->sum_raw_mag, inv);
         f->raw_acc_g = vec3f_scale(a->sum_raw_acc, inv);
         f->temp_c = a->sum_temp * inv;
+        f->raw_valid = 1;
     }
     if (a->count == 0) {
         return 0;

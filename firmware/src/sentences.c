@@ -124,6 +124,9 @@ static void put_clamped(struct text_buf *t, float v, float limit, int decimals)
 
 size_t sentence_raw(const struct output_frame *f, char *buf, size_t cap)
 {
+    if (!f->raw_valid) {
+        return 0;
+    }
     struct text_buf t;
     text_init(&t, buf, cap);
     nmea_begin(&t, "PMCL,RAW");

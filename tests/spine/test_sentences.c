@@ -157,9 +157,14 @@ static void test_raw(void **state)
     f.raw_mag_ut = vec3f(12.345f, -0.5f, 40.0f);
     f.raw_acc_g = vec3f(0.01f, -0.02f, 1.0f);
     f.temp_c = 21.5f;
+    f.raw_valid = 1;
     expect(sentence_raw, &f, "PMCL,RAW,12.345,-0.500,40.000,0.01000,-0.02000,1.00000,21.50");
     f.heading_valid = 0; /* RAW does not depend on the attitude */
     expect(sentence_raw, &f, "PMCL,RAW,12.345,-0.500,40.000,0.01000,-0.02000,1.00000,21.50");
+    /* No valid reading in the interval: no RAW sentence rather than made-up numbers. */
+    f.raw_valid = 0;
+    char buf[NMEA_MAX_SENTENCE + 1];
+    assert_int_equal(sentence_raw(&f, buf, sizeof buf), 0);
 }
 
 /* Worst cases: every sentence within its SENTENCE_MAX_* (the bandwidth budget of
@@ -221,6 +226,7 @@ static void test_worst_case_lengths(void **state)
             f.raw_mag_ut = vec3f(raws[a], raws[b], raws[a]);
             f.raw_acc_g = vec3f(raws[b], raws[a], raws[b]);
             f.temp_c = raws[(a + b) % 9];
+            f.raw_valid = 1;
             char buf[NMEA_MAX_SENTENCE + 1];
             assert_true(sentence_raw(&f, buf, sizeof buf) > 0); /* always sent, clamped */
             check_bound(sentence_raw, &f, SENTENCE_MAX_RAW, "RAW", &w_raw);

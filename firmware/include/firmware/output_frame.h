@@ -24,6 +24,7 @@ struct output_frame {
     int heading_valid;      /* 0: heading undefined in this interval (empty fields) */
     char heading_status, pitch_status, roll_status;
     vec3f_t raw_mag_ut, raw_acc_g; /* mean raw sensor-frame readings */
+    int raw_valid;                 /* 0: no valid reading in the interval (no RAW sentence) */
     float temp_c;
     int decl_known;
     float decl_deg;         /* east positive */
