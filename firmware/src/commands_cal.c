@@ -145,9 +145,11 @@ static void cal_point(struct app *app, struct args *a)
         reply_error(app, ERR_STATE, "NO_POINT_SESSION");
         return;
     }
-    if (has_ref && s->mode != ONSITE_PLANE_POINTS) {
-        reply_error(app, ERR_BAD_ARG, "REF_ONLY_IN_PLANE_POINTS");
-        return;
+    /* A reference bearing means something only to PLANE_POINTS; elsewhere the point is
+     * still taken (refusing it would spoil the session) and the reply says it was ignored. */
+    int ref_ignored = has_ref && s->mode != ONSITE_PLANE_POINTS;
+    if (ref_ignored) {
+        has_ref = 0;
     }
     if (s->capture.active) {
         reply_error(app, ERR_STATE, "CAPTURE_IN_PROGRESS");
@@ -162,6 +164,9 @@ static void cal_point(struct app *app, struct args *a)
     reply_field(&r, "CAL");
     reply_field(&r, "POINT");
     reply_field(&r, "CAPTURING");
+    if (ref_ignored) {
+        reply_field(&r, "REF_IGNORED");
+    }
     reply_send(app, &r);
 }
 
