@@ -25,6 +25,7 @@ void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expec
         cal_point_buffer_init(&s->points);
     }
     cal_point_buffer_init(&s->still);
+    s->quietest_block_std_g = INFINITY;
     cal_quality_reset(&s->result.quality);
     s->next_progress_us = now_us + CAL_PROGRESS_PERIOD_US;
 }
@@ -164,9 +165,12 @@ static void rotation_sample(struct cal_session *s, uint64_t t_us, vec3f_t mag_ut
     if (t_us + 1u >= s->block_start_us + CAL_ROTATION_BLOCK_US) {
         float n = (float)s->block_n;
         float mean = s->block_norm_sum / n;
-        float var = fmaxf(0.0f, s->block_norm_sq / n - mean * mean);
-        if (s->block_have_mid && s->block_n >= 3 && fabsf(mean) < CAL_STILL_ACC_TOL_G &&
-            var < CAL_STILL_ACC_STD_G * CAL_STILL_ACC_STD_G) {
+        float std = sqrtf(fmaxf(0.0f, s->block_norm_sq / n - mean * mean));
+        if (s->block_n >= 3) {
+            s->quietest_block_std_g = fminf(s->quietest_block_std_g, std);
+        }
+        float limit = fminf(CAL_STILL_ACC_STD_MAX_G, fmaxf(CAL_STILL_ACC_STD_G, 1.5f * s->quietest_block_std_g));
+        if (s->block_have_mid && s->block_n >= 3 && fabsf(mean) < CAL_STILL_ACC_TOL_G && std < limit) {
             cal_point_buffer_offer(&s->still, s->block_mid_mag, s->block_mid_acc, min_step_ut);
         }
         s->block_n = 0;

@@ -140,3 +140,8 @@ add_test(NAME replay_decl_auto_noaa
 # 12 points with only ±30° of tilt: accepted, with a larger (and predicted) error.
 replay_test(replay_cal_space_points_moderate_tilt --scenario ${SCN}/space12_moderate.scn
     --session SPACE_POINTS:0:12 --eval-from 12 --max-heading 0.5)
+
+# A noisy accelerometer (5 mg) still finds its still blocks: the rotation is observed (ROT).
+replay_test(replay_cal_space_rotation_noisy_accel --scenario ${SCN}/rotation_eval.scn --set noise=20,5,0.01
+    --set soft_iron=1.08,0.06,0.01,-0.04,0.93,0.05,0.02,-0.03,1.02
+    --session SPACE_ROTATION:0:2 --eval-from 2 --max-heading 0.3 --expect-reply ",ROT,ALL_ATTITUDES")

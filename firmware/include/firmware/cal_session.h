@@ -42,8 +42,12 @@ enum cal_session_state {
  * rotation step only while |a| is within CAL_STILL_ACC_TOL_G of 1 g (hand-held motion). */
 #define CAL_ROTATION_MIN_STEP_FRAC 0.035f
 #define CAL_STILL_ACC_TOL_G 0.02f
-/* ... and |a| varying by less than this (std) within the block. */
+/* ... and |a| varying (std within the block) by less than 1.5 times the quietest block seen
+ * in the session (the accelerometer's own noise: |a| is constant under pure rotation),
+ * clamped to [CAL_STILL_ACC_STD_G, CAL_STILL_ACC_STD_MAX_G]: a noisy accelerometer still
+ * finds its still moments, hand-held linear acceleration (10–30 mg) never passes. */
 #define CAL_STILL_ACC_STD_G 0.004f
+#define CAL_STILL_ACC_STD_MAX_G 0.010f
 /* Space rotation: retained points are taken once per block, the magnetometer and
  * accelerometer sample at the block's middle, and only when the board was not accelerating:
  * a pure rotation keeps |a| at 1 g, so the spread of |a| within the block detects linear
@@ -105,6 +109,7 @@ struct cal_session {
     uint64_t block_start_us;
     int block_n;
     float block_norm_sum, block_norm_sq;
+    float quietest_block_std_g;  /* smallest |a| spread of any block so far */
     vec3f_t block_mid_mag, block_mid_acc;
     int block_have_mid;
     /* result */
