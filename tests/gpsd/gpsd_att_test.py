@@ -50,9 +50,21 @@ def main():
         fake = subprocess.Popen(["gpsfake", "-q", "-1", "-c", "0.002", "-P", str(port), nmea],
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         try:
-            time.sleep(2.0)
-            pipe = subprocess.run(["gpspipe", "-w", "-n", "400", f"localhost:{port}"],
-                                  capture_output=True, text=True, timeout=60)
+            # gpsfake starts gpsd in the background: wait until it listens (a slow machine
+            # may need a while), then read what it reports.
+            deadline = time.time() + 30.0
+            while time.time() < deadline:
+                try:
+                    socket.create_connection(("127.0.0.1", port), timeout=1.0).close()
+                    break
+                except OSError:
+                    time.sleep(0.2)
+            try:
+                pipe = subprocess.run(["gpspipe", "-w", "-n", "400", f"localhost:{port}"],
+                                      capture_output=True, text=True, timeout=90)
+                stdout = pipe.stdout
+            except subprocess.TimeoutExpired as e:
+                stdout = e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
         finally:
             fake.terminate()
             try:
@@ -60,7 +72,7 @@ def main():
             except subprocess.TimeoutExpired:
                 fake.kill()
     att = []
-    for line in pipe.stdout.splitlines():
+    for line in stdout.splitlines():
         try:
             obj = json.loads(line)
         except json.JSONDecodeError:
