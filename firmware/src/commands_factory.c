@@ -173,11 +173,29 @@ void commands_factory(struct app *app, struct args *a)
             reply_error(app, ERR_BAD_ARG, "CODE_1_TO_15_CHARACTERS");
             return;
         }
+        /* The new code must survive a power cycle, or the operator is locked out; it is
+         * stored with the parameters as they are in flash, so changing the code does not
+         * also store FACTORY,SET changes not yet saved. */
         int k = a->base + 1;
-        memset(app->factory.unlock_code, 0, sizeof app->factory.unlock_code);
-        memcpy(app->factory.unlock_code, a->f->field[k], a->f->len[k]);
-        /* The new code must survive a power cycle, or the operator is locked out. */
-        factory_save(app, a);
+        struct factory_record stored;
+        if (param_store_load(app->hal, PARAM_AREA_FACTORY, FACTORY_RECORD_KIND, FACTORY_RECORD_VERSION, &stored,
+                             sizeof stored) != PARAM_LOADED ||
+            !factory_record_valid(&stored)) {
+            factory_record_nominal(&stored);
+        }
+        memset(stored.unlock_code, 0, sizeof stored.unlock_code);
+        memcpy(stored.unlock_code, a->f->field[k], a->f->len[k]);
+        if (param_store_save(app->hal, PARAM_AREA_FACTORY, FACTORY_RECORD_KIND, FACTORY_RECORD_VERSION, &stored,
+                             sizeof stored) != HAL_OK) {
+            reply_error(app, ERR_STORE, "FACTORY_WRITE_FAILED");
+            return;
+        }
+        memcpy(app->factory.unlock_code, stored.unlock_code, sizeof stored.unlock_code);
+        struct reply r;
+        reply_begin(&r, "ACK");
+        reply_field(&r, "FACTORY");
+        reply_field(&r, "CODE");
+        reply_send(app, &r); /* like UNLOCK, the code is not echoed */
     } else if (arg_is(a, 0, "RESET") && argc_left(a) == 1) {
         factory_params_nominal(&app->factory.params);
         ack_echo(app, a);

@@ -22,3 +22,5 @@ compass_firmware_test(test_soak test_soak.c)
 target_link_libraries(test_soak PRIVATE compass_test_support)
 # memrchr is a GNU extension of the test host's libc (the firmware does not use it).
 target_compile_definitions(test_soak PRIVATE _GNU_SOURCE)
+compass_firmware_test(test_factory_commands test_factory_commands.c)
+target_link_libraries(test_factory_commands PRIVATE compass_test_support)
