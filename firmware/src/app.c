@@ -220,7 +220,8 @@ static void emit_output(struct app *app)
         uint16_t bit;
         sentence_fn fn;
     } order[] = {{OUT_HDG, sentence_hdg}, {OUT_HDT, sentence_hdt}, {OUT_HDM, sentence_hdm},
-                 {OUT_XDR, sentence_xdr}, {OUT_HPR, sentence_hpr}, {OUT_RAW, sentence_raw}};
+                 {OUT_XDR, sentence_xdr}, {OUT_HPR, sentence_hpr}, {OUT_RAW, sentence_raw},
+                 {OUT_TMP, sentence_tmp}};
     char buf[NMEA_MAX_SENTENCE + 1];
     for (unsigned i = 0; i < sizeof order / sizeof order[0]; i++) {
         if (app->cfg.output_mask & order[i].bit) {

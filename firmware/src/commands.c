@@ -14,7 +14,8 @@ static const struct {
     const char *name;
     uint16_t bit;
 } sentence_names[] = {{"HDG", OUT_HDG}, {"HDT", OUT_HDT}, {"HDM", OUT_HDM},
-                      {"XDR", OUT_XDR}, {"HPR", OUT_HPR}, {"RAW", OUT_RAW}};
+                      {"XDR", OUT_XDR}, {"HPR", OUT_HPR}, {"RAW", OUT_RAW},
+                      {"TMP", OUT_TMP}};
 #define SENTENCE_NAME_COUNT (sizeof sentence_names / sizeof sentence_names[0])
 
 /* SET,OUTPUT also takes the full sentence addresses as they appear on the wire. */
@@ -22,7 +23,11 @@ static const struct {
     const char *name;
     uint16_t bit;
 } sentence_aliases[] = {{"HCHDG", OUT_HDG}, {"HCHDT", OUT_HDT}, {"HCHDM", OUT_HDM},
-                        {"HCXDR", OUT_XDR}, {"PTNTHPR", OUT_HPR}, {"PMCLRAW", OUT_RAW}};
+                        {"HCXDR", OUT_XDR}, {"PTNTHPR", OUT_HPR}, {"PMCLRAW", OUT_RAW},
+                        {"TEMP", OUT_TMP}};
+
+_Static_assert(sizeof sentence_aliases / sizeof sentence_aliases[0] == SENTENCE_NAME_COUNT,
+               "one wire address per sentence name");
 
 static uint16_t sentence_bit(const struct args *a, int i)
 {

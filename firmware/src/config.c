@@ -37,7 +37,8 @@ uint32_t config_output_bytes_per_s(uint16_t output_mask, uint16_t rate_hz)
         uint16_t len;
     } table[] = {{OUT_HDG, SENTENCE_MAX_HDG}, {OUT_HDT, SENTENCE_MAX_HDT},
                  {OUT_HDM, SENTENCE_MAX_HDM}, {OUT_XDR, SENTENCE_MAX_XDR},
-                 {OUT_HPR, SENTENCE_MAX_HPR}, {OUT_RAW, SENTENCE_MAX_RAW}};
+                 {OUT_HPR, SENTENCE_MAX_HPR}, {OUT_RAW, SENTENCE_MAX_RAW},
+                 {OUT_TMP, SENTENCE_MAX_TMP}};
     uint32_t per_output = 0;
     for (unsigned i = 0; i < sizeof table / sizeof table[0]; i++) {
         if (output_mask & table[i].bit) {

@@ -139,3 +139,16 @@ size_t sentence_raw(const struct output_frame *f, char *buf, size_t cap)
     put_clamped(&t, f->temp_c, 999.99f, 2);
     return finish(&t);
 }
+
+size_t sentence_tmp(const struct output_frame *f, char *buf, size_t cap)
+{
+    if (!f->raw_valid) {
+        return 0;
+    }
+    struct text_buf t;
+    text_init(&t, buf, cap);
+    nmea_begin(&t, "HCXDR,C,");
+    text_put_fixed(&t, fmaxf(-999.99f, fminf(999.99f, f->temp_c)), 2);
+    text_puts(&t, ",C,TEMP");
+    return finish(&t);
+}

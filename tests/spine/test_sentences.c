@@ -161,10 +161,20 @@ static void test_raw(void **state)
     expect(sentence_raw, &f, "PMCL,RAW,12.345,-0.500,40.000,0.01000,-0.02000,1.00000,21.50");
     f.heading_valid = 0; /* RAW does not depend on the attitude */
     expect(sentence_raw, &f, "PMCL,RAW,12.345,-0.500,40.000,0.01000,-0.02000,1.00000,21.50");
+    f.temp_c = -7.255f;
+    expect(sentence_tmp, &f, "HCXDR,C,-7.26,C,TEMP");
+    f.temp_c = -1e30f; /* clamped: the line keeps its bound */
+    expect(sentence_tmp, &f, "HCXDR,C,-999.99,C,TEMP");
+    {
+        char tb[NMEA_MAX_SENTENCE + 1];
+        assert_true(sentence_tmp(&f, tb, sizeof tb) <= SENTENCE_MAX_TMP);
+    }
+    f.temp_c = 21.5f;
     /* No valid reading in the interval: no RAW sentence rather than made-up numbers. */
     f.raw_valid = 0;
     char buf[NMEA_MAX_SENTENCE + 1];
     assert_int_equal(sentence_raw(&f, buf, sizeof buf), 0);
+    assert_int_equal(sentence_tmp(&f, buf, sizeof buf), 0);
 }
 
 /* Worst cases: every sentence within its SENTENCE_MAX_* (the bandwidth budget of

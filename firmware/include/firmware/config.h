@@ -14,7 +14,8 @@ enum output_sentence {
     OUT_XDR = 1u << 3,
     OUT_HPR = 1u << 4, /* PTNTHPR */
     OUT_RAW = 1u << 5, /* PMCL,RAW */
-    OUT_ALL_MASK = (1u << 6) - 1u,
+    OUT_TMP = 1u << 6, /* HCXDR temperature transducer */
+    OUT_ALL_MASK = (1u << 7) - 1u,
 };
 
 enum decl_mode { DECL_OFF = 0, DECL_MANUAL = 1, DECL_AUTO = 2 };
@@ -63,5 +64,6 @@ int config_baud_supported(uint32_t baud);
 #define SENTENCE_MAX_XDR 44u
 #define SENTENCE_MAX_HPR 43u
 #define SENTENCE_MAX_RAW 82u
+#define SENTENCE_MAX_TMP 28u
 
 #endif /* FIRMWARE_CONFIG_H */

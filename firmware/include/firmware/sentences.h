@@ -18,6 +18,8 @@ size_t sentence_hdm(const struct output_frame *f, char *buf, size_t cap);
 size_t sentence_xdr(const struct output_frame *f, char *buf, size_t cap);
 size_t sentence_hpr(const struct output_frame *f, char *buf, size_t cap);
 size_t sentence_raw(const struct output_frame *f, char *buf, size_t cap);
+/* $HCXDR,C,<temp>,C,TEMP: the mean temperature of the interval, °C, two decimals. */
+size_t sentence_tmp(const struct output_frame *f, char *buf, size_t cap);
 
 /* Round to 0.01 and wrap into [0, 360) / (−180, 180]. */
 float sentence_round_heading(float deg);
