@@ -2,6 +2,9 @@
 # Installs the Debian packages this project builds and tests with. Idempotent; needs root
 # (or sudo). Skips apt entirely when everything is already present.
 set -euo pipefail
+# The last line is the Linux VM test (tests/linux-vm): QEMU for x86, the initramfs' busybox
+# and cpio, depmod for the fetched kernel's modules.dep, the archive keys its index is
+# checked with.
 PKGS=(cmake ninja-build gcc g++ make python3
       gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi
       libcmocka-dev libeigen3-dev
@@ -10,7 +13,8 @@ PKGS=(cmake ninja-build gcc g++ make python3
       valgrind
       tshark python3-can
       python3-serial python3-numpy python3-matplotlib python3-pytest
-      clang libclang-rt-14-dev llvm cppcheck clang-tidy lcov)
+      clang libclang-rt-14-dev llvm cppcheck clang-tidy lcov
+      qemu-system-x86 busybox-static cpio kmod xz-utils binutils debian-archive-keyring)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p")
