@@ -9,7 +9,7 @@ set(COMPASS_VM_CACHE "${CMAKE_SOURCE_DIR}/build/linux-vm-cache" CACHE PATH
     "Where the VM test keeps the downloaded Debian kernel (shared between builds)")
 find_package(Threads REQUIRED)
 
-add_executable(vm_check vm_check.c vm_smoke.c vm_compass.c)
+add_executable(vm_check vm_check.c vm_smoke.c vm_compass.c vm_chips.c vm_io.c vm_attitude.c)
 add_executable(vcan_add vcan_add.c)
 foreach(t vm_check vcan_add)
     target_compile_options(${t} PRIVATE ${COMPASS_WARNINGS})

@@ -35,7 +35,9 @@ mkdir -p "$work"
 bins=("$vm_check" "$vcan_add")
 require=""
 if [ -n "$compass" ]; then
-  bins+=("$compass")
+  # /init looks for /bin/compass-linux (the static build may be named compass-linux-static).
+  cp "$compass" "$work/compass-linux"
+  bins+=("$work/compass-linux")
   require="vmtest.require=compass-linux"
 fi
 bash "$here/make-initramfs.sh" "$kdir" "$work/initramfs.cpio.gz" "$here/vm-init.sh" "${bins[@]}"
