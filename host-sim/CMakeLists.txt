@@ -9,10 +9,14 @@ target_compile_options(compass_sensor_emu PRIVATE ${COMPASS_WARNINGS})
 
 # host-sim: the replay engine (portable: also linked into the QEMU image), compass-sim, and
 # the scenario generator.
-add_library(compass_replay STATIC replay/sim_runner.c replay/replay_hal.c replay/log_parser.c
-    replay/decimal_double.c replay/candump.c)
+# The ICD §2 log parser on its own: compass_replay and compass-linux --replay share it.
+add_library(compass_log_parser STATIC replay/log_parser.c replay/decimal_double.c)
+target_include_directories(compass_log_parser PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
+target_link_libraries(compass_log_parser PUBLIC compass_firmware)
+target_compile_options(compass_log_parser PRIVATE ${COMPASS_WARNINGS})
+add_library(compass_replay STATIC replay/sim_runner.c replay/replay_hal.c replay/candump.c)
 target_include_directories(compass_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
-target_link_libraries(compass_replay PUBLIC compass_firmware compass_sensor_emu)
+target_link_libraries(compass_replay PUBLIC compass_log_parser compass_firmware compass_sensor_emu)
 target_compile_options(compass_replay PRIVATE ${COMPASS_WARNINGS})
 
 if(COMPASS_BOARD STREQUAL "host" AND NOT COMPASS_FUZZ)

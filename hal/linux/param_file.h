@@ -1,0 +1,62 @@
+/*
+ * param_file.h — the parameter flash of compass-linux as a file: a 16 KiB image with the
+ * geometry and NOR semantics of the STM32L431's parameter pages (8 pages of 2 KiB, erase to
+ * 0xFF, programming 8-byte units that must be erased and only clears bits), so the
+ * firmware's record store (firmware/param_store.c) runs on it unchanged. It is the same
+ * byte image as compass-sim's --state file.
+ *
+ * Every erase and program replaces the whole file atomically: the new image goes to
+ * "<path>.tmp" in the same directory, is fsync'ed, renamed over <path>, and the directory is
+ * fsync'ed. A crash (kill -9, power loss) at any moment leaves the file holding the image
+ * before or after that operation, never a mix; on top of that the record store's two-page
+ * scheme keeps the old record valid until the new one is committed.
+ */
+#ifndef PARAM_FILE_H
+#define PARAM_FILE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "hal/hal.h"
+
+#define PARAM_FILE_PAGE_SIZE 2048u
+#define PARAM_FILE_PAGE_COUNT 8u
+#define PARAM_FILE_PROG_SIZE 8u
+#define PARAM_FILE_BYTES (PARAM_FILE_PAGE_SIZE * PARAM_FILE_PAGE_COUNT)
+
+struct param_file {
+    char path[1024];
+    char tmp_path[1040];
+    char dir_path[1024];
+    uint8_t img[PARAM_FILE_BYTES];
+    uint32_t commits;      /* atomic file replacements done */
+    uint32_t commit_errors;
+    char last_error[256];  /* why the last commit failed */
+};
+
+enum param_file_open_status {
+    PARAM_FILE_LOADED = 0,   /* a 16 KiB image was read */
+    PARAM_FILE_ABSENT = 1,   /* no file yet: erased flash; created at the first save */
+    PARAM_FILE_BAD_SIZE = 2, /* wrong size: ignored (erased flash), replaced at the first save */
+    PARAM_FILE_ERROR = -1,   /* cannot read it, or its directory is not writable */
+};
+
+/* Open (not create) the image at path. msg (cap bytes) says what happened for anything but
+ * PARAM_FILE_LOADED / ABSENT. */
+enum param_file_open_status param_file_open(struct param_file *pf, const char *path, char *msg,
+                                            size_t cap);
+
+/* The hal.h parameter flash operations (nv_read, nv_prog, nv_erase) over pf, with their
+ * return codes. A failed commit returns HAL_EIO and leaves both the file and the in-memory
+ * image as they were. */
+int param_file_read(const struct param_file *pf, uint32_t addr, void *buf, size_t len);
+int param_file_prog(struct param_file *pf, uint32_t addr, const void *buf, size_t len);
+int param_file_erase(struct param_file *pf, uint32_t page);
+/* The geometry for hal.nv. */
+struct hal_nv_geometry param_file_geometry(void);
+
+/* Replace the file with img atomically (temp file, fsync, rename, directory fsync).
+ * Returns 0, or -1 with pf->last_error set. */
+int param_file_commit(struct param_file *pf, const uint8_t *img);
+
+#endif
