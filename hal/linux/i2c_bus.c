@@ -28,6 +28,12 @@ const char *i2c_mode_name(enum i2c_mode m)
     return m == I2C_MODE_RDWR ? "I2C_RDWR" : m == I2C_MODE_SMBUS ? "SMBus I2C-block" : "none";
 }
 
+static void real_delay(void *ctx, uint32_t us)
+{
+    (void)ctx;
+    linux_delay_us(us);
+}
+
 static int kernel_ioctl(void *ctx, int fd, unsigned long request, void *arg)
 {
     (void)ctx;
@@ -42,6 +48,7 @@ int i2c_port_init(struct i2c_port *p, int fd, uint16_t addr, i2c_ioctl_fn fn, vo
     p->addr = addr;
     p->ioctl_fn = fn;
     p->ioctl_ctx = ctx;
+    p->delay_fn = real_delay;
     if (addr > 0x7Fu) {
         snprintf(err, cap, "I2C address 0x%x is not a 7-bit address", (unsigned)addr);
         return -1;
@@ -156,8 +163,8 @@ static int i2c_write_reg(void *handle, uint8_t reg, uint8_t value)
 
 static void i2c_delay_us(void *handle, uint32_t us)
 {
-    (void)handle;
-    linux_delay_us(us);
+    struct i2c_port *p = handle;
+    p->delay_fn(p->ioctl_ctx, us);
 }
 
 void i2c_bus_init(struct sensor_bus *bus, struct i2c_port *p)

@@ -39,6 +39,8 @@ struct i2c_port {
     unsigned long funcs;      /* the adapter's I2C_FUNCS mask */
     i2c_ioctl_fn ioctl_fn;
     void *ioctl_ctx;
+    /* The drivers' boot waits: linux_delay_us, or a test's clock (called with ioctl_ctx). */
+    void (*delay_fn)(void *ctx, uint32_t us);
     uint32_t transfers, errors;
 };
 
