@@ -85,22 +85,12 @@ static int lx_nv_read(void *ctx, uint32_t addr, void *buf, size_t len)
 
 static int lx_nv_prog(void *ctx, uint32_t addr, const void *buf, size_t len)
 {
-    struct linux_hal *lh = ctx;
-    int rc = param_file_prog(&lh->params, addr, buf, len);
-    if (rc == HAL_EIO) {
-        fprintf(stderr, "compass-linux: parameter file: %s\n", lh->params.last_error);
-    }
-    return rc;
+    return param_file_prog(&((struct linux_hal *)ctx)->params, addr, buf, len);
 }
 
 static int lx_nv_erase(void *ctx, uint32_t page)
 {
-    struct linux_hal *lh = ctx;
-    int rc = param_file_erase(&lh->params, page);
-    if (rc == HAL_EIO) {
-        fprintf(stderr, "compass-linux: parameter file: %s\n", lh->params.last_error);
-    }
-    return rc;
+    return param_file_erase(&((struct linux_hal *)ctx)->params, page);
 }
 
 /* The NAME's unique number comes from the machine's identity (systemd's machine-id, 32

@@ -13,8 +13,12 @@
  * missing-edge detection, CAN reconnects and the node's timers run from app_poll. */
 #define HOUSEKEEPING_US 10000u
 
+/* A parameter file that could not be written is retried this often. */
+#define PARAM_RETRY_US 1000000u
+
 struct loop {
     int sig_fd, timer_fd;
+    uint64_t param_retry_us;
     uint64_t period_us; /* polling tick (chips without data-ready) */
     uint64_t next_tick_us;
 };
@@ -104,6 +108,14 @@ int linux_loop_run(struct app *app, struct linux_hal *lh, const struct linux_opt
             }
         } while (lh->replay_on && replay_source_pending(&lh->replay) &&
                  replay_source_due_us(&lh->replay) <= linux_clock_now_us(&lh->clock));
+        /* The pass's parameter writes (a whole SAVE) go to the file as one atomic
+         * replacement, before its ACK leaves on the serial port. */
+        if (lh->params.dirty && linux_clock_now_us(&lh->clock) >= l.param_retry_us &&
+            param_file_sync(&lh->params) != 0) {
+            fprintf(stderr, "compass-linux: parameter file not written (retrying every second): %s\n",
+                    lh->params.last_error);
+            l.param_retry_us = linux_clock_now_us(&lh->clock) + PARAM_RETRY_US;
+        }
         if (serial_port_flush(&lh->serial, err, sizeof err) != 0) {
             fprintf(stderr, "compass-linux: %s\n", err);
             status = LINUX_EXIT_RUNTIME;
@@ -164,6 +176,10 @@ int linux_loop_run(struct app *app, struct linux_hal *lh, const struct linux_opt
         if (gpio_i >= 0 && (p[gpio_i].revents & POLLIN)) {
             linux_hal_gpio_events(lh);
         }
+    }
+    if (param_file_sync(&lh->params) != 0) {
+        fprintf(stderr, "compass-linux: parameter file not written at exit: %s\n", lh->params.last_error);
+        status = status == LINUX_EXIT_OK ? LINUX_EXIT_RUNTIME : status;
     }
     serial_port_drain(&lh->serial, 1000);
     close(l.timer_fd);

@@ -161,22 +161,16 @@ int param_file_read(const struct param_file *pf, uint32_t addr, void *buf, size_
     return HAL_OK;
 }
 
-/* The image after the operation is built aside and becomes current only once the file
- * holds it: a failed commit changes nothing, as a flash operation that did not happen. */
-static int apply(struct param_file *pf, uint32_t addr, const uint8_t *data, uint8_t fill, size_t len)
+int param_file_sync(struct param_file *pf)
 {
-    static uint8_t next[PARAM_FILE_BYTES];
-    memcpy(next, pf->img, sizeof next);
-    if (data) {
-        memcpy(next + addr, data, len);
-    } else {
-        memset(next + addr, fill, len);
+    if (!pf->dirty) {
+        return 0;
     }
-    if (param_file_commit(pf, next) != 0) {
-        return HAL_EIO;
+    if (param_file_commit(pf, pf->img) != 0) {
+        return -1;
     }
-    memcpy(pf->img, next, sizeof next);
-    return HAL_OK;
+    pf->dirty = 0;
+    return 0;
 }
 
 int param_file_prog(struct param_file *pf, uint32_t addr, const void *buf, size_t len)
@@ -190,7 +184,9 @@ int param_file_prog(struct param_file *pf, uint32_t addr, const void *buf, size_
             return HAL_EPROG;
         }
     }
-    return apply(pf, addr, buf, 0, len);
+    memcpy(pf->img + addr, buf, len);
+    pf->dirty = 1;
+    return HAL_OK;
 }
 
 int param_file_erase(struct param_file *pf, uint32_t page)
@@ -198,7 +194,9 @@ int param_file_erase(struct param_file *pf, uint32_t page)
     if (page >= PARAM_FILE_PAGE_COUNT) {
         return HAL_EINVAL;
     }
-    return apply(pf, page * PARAM_FILE_PAGE_SIZE, NULL, 0xFF, PARAM_FILE_PAGE_SIZE);
+    memset(pf->img + page * PARAM_FILE_PAGE_SIZE, 0xFF, PARAM_FILE_PAGE_SIZE);
+    pf->dirty = 1;
+    return HAL_OK;
 }
 
 struct hal_nv_geometry param_file_geometry(void)

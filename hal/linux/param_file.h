@@ -5,11 +5,14 @@
  * firmware's record store (firmware/param_store.c) runs on it unchanged. It is the same
  * byte image as compass-sim's --state file.
  *
- * Every erase and program replaces the whole file atomically: the new image goes to
- * "<path>.tmp" in the same directory, is fsync'ed, renamed over <path>, and the directory is
- * fsync'ed. A crash (kill -9, power loss) at any moment leaves the file holding the image
- * before or after that operation, never a mix; on top of that the record store's two-page
- * scheme keeps the old record valid until the new one is committed.
+ * Erase and program change the image in memory; param_file_sync() then replaces the whole
+ * file atomically: the new image goes to "<path>.tmp" in the same directory, is fsync'ed,
+ * renamed over <path>, and the directory is fsync'ed. compass-linux syncs after every pass
+ * of the main loop, before the pass's serial output leaves, so a whole SAVE (erase, header,
+ * payload, commit word) reaches the file as one replacement and its ACK is sent only once it
+ * is on the disk. A crash (kill -9, power loss) at any moment leaves the file holding the
+ * image before or after the save, never a mix; beneath that, the record store's two pages
+ * keep the old record valid until the new one is complete.
  */
 #ifndef PARAM_FILE_H
 #define PARAM_FILE_H
@@ -29,6 +32,7 @@ struct param_file {
     char tmp_path[1040];
     char dir_path[1024];
     uint8_t img[PARAM_FILE_BYTES];
+    int dirty;             /* the image differs from the file */
     uint32_t commits;      /* atomic file replacements done */
     uint32_t commit_errors;
     char last_error[256];  /* why the last commit failed */
@@ -46,14 +50,17 @@ enum param_file_open_status {
 enum param_file_open_status param_file_open(struct param_file *pf, const char *path, char *msg,
                                             size_t cap);
 
-/* The hal.h parameter flash operations (nv_read, nv_prog, nv_erase) over pf, with their
- * return codes. A failed commit returns HAL_EIO and leaves both the file and the in-memory
- * image as they were. */
+/* The hal.h parameter flash operations (nv_read, nv_prog, nv_erase) over the image, with
+ * the flash's return codes. */
 int param_file_read(const struct param_file *pf, uint32_t addr, void *buf, size_t len);
 int param_file_prog(struct param_file *pf, uint32_t addr, const void *buf, size_t len);
 int param_file_erase(struct param_file *pf, uint32_t page);
 /* The geometry for hal.nv. */
 struct hal_nv_geometry param_file_geometry(void);
+
+/* Write the image to the file if it changed. Returns 0, or -1 with pf->last_error set (the
+ * image stays dirty; call again later). */
+int param_file_sync(struct param_file *pf);
 
 /* Replace the file with img atomically (temp file, fsync, rename, directory fsync).
  * Returns 0, or -1 with pf->last_error set. */

@@ -1,8 +1,9 @@
 /*
  * The parameter file: NOR rules (erase to 0xFF, program only erased 8-byte units), the
  * firmware's record store on top of it surviving a restart (a new process reading the
- * file), the atomic replacement (no temporary left, a failed write changes neither the file
- * nor the image), and what is read being validated (size; records through the store's CRCs).
+ * file), the atomic replacement (nothing reaches the file before a sync, no temporary left,
+ * a failed write leaves the file as it was and is retried), and what is read being
+ * validated (size; records through the store's CRCs).
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -84,7 +85,12 @@ static void nor_rules(void **state)
     param_file_open(&g_pf, g_path, msg, sizeof msg);
     uint8_t a[8] = {0x12, 0x34, 0x56, 0x78, 0x9A, 0xBC, 0xDE, 0xF0};
     assert_int_equal(param_file_prog(&g_pf, 16, a, 8), HAL_OK);
+    assert_int_equal(file_size(g_path), -1); /* nothing on disk before the sync */
+    assert_int_equal(param_file_sync(&g_pf), 0);
     assert_int_equal(file_size(g_path), (long)PARAM_FILE_BYTES);
+    assert_int_equal(g_pf.commits, 1);
+    assert_int_equal(param_file_sync(&g_pf), 0); /* clean: no rewrite */
+    assert_int_equal(g_pf.commits, 1);
     /* A programmed unit cannot be programmed again, even to clear more bits. */
     uint8_t zero[8] = {0};
     assert_int_equal(param_file_prog(&g_pf, 16, zero, 8), HAL_EPROG);
@@ -122,6 +128,7 @@ static void records_survive_a_restart(void **state)
     }
     assert_int_equal(param_store_save(&h, PARAM_AREA_CONFIG, 7, 1, rec1, sizeof rec1), HAL_OK);
     assert_int_equal(param_store_save(&h, PARAM_AREA_CONFIG, 7, 1, rec2, sizeof rec2), HAL_OK);
+    assert_int_equal(param_file_sync(&g_pf), 0);
 
     static struct param_file fresh; /* another process, later */
     assert_int_equal(param_file_open(&fresh, g_path, msg, sizeof msg), PARAM_FILE_LOADED);
@@ -159,33 +166,37 @@ static void bad_size_is_ignored_until_the_next_save(void **state)
     struct hal h = hal_over(&g_pf);
     uint8_t rec[24] = {1, 2, 3};
     assert_int_equal(param_store_save(&h, PARAM_AREA_ONSITE, 3, 2, rec, sizeof rec), HAL_OK);
+    assert_int_equal(file_size(g_path), 17);
+    assert_int_equal(param_file_sync(&g_pf), 0);
     assert_int_equal(file_size(g_path), (long)PARAM_FILE_BYTES);
 }
 
-static void failed_write_changes_nothing(void **state)
+static void failed_write_keeps_the_old_file_and_retries(void **state)
 {
     (void)state;
     char msg[300];
     param_file_open(&g_pf, g_path, msg, sizeof msg);
     uint8_t a[8] = {1, 2, 3, 4, 5, 6, 7, 8};
     assert_int_equal(param_file_prog(&g_pf, 0, a, 8), HAL_OK);
+    assert_int_equal(param_file_sync(&g_pf), 0);
+    static uint8_t before[PARAM_FILE_BYTES];
+    memcpy(before, g_pf.img, sizeof before);
     /* The temporary cannot be created (a directory is in its way). */
     char tmp[320];
     snprintf(tmp, sizeof tmp, "%s.tmp", g_path);
     assert_int_equal(mkdir(tmp, 0700), 0);
-    assert_int_equal(param_file_prog(&g_pf, 8, a, 8), HAL_EIO);
+    assert_int_equal(param_file_prog(&g_pf, 8, a, 8), HAL_OK);
+    assert_int_equal(param_file_sync(&g_pf), -1);
     assert_non_null(strstr(g_pf.last_error, ".tmp"));
-    uint8_t back[8];
-    param_file_read(&g_pf, 8, back, 8);
-    for (int i = 0; i < 8; i++) {
-        assert_int_equal(back[i], 0xFF); /* the image did not move ahead of the file */
-    }
-    rmdir(tmp);
+    assert_int_equal(g_pf.dirty, 1);
     static struct param_file fresh;
     assert_int_equal(param_file_open(&fresh, g_path, msg, sizeof msg), PARAM_FILE_LOADED);
+    assert_memory_equal(fresh.img, before, PARAM_FILE_BYTES); /* the old file, whole */
+    rmdir(tmp);
+    assert_int_equal(param_file_sync(&g_pf), 0);
+    assert_int_equal(g_pf.dirty, 0);
+    assert_int_equal(param_file_open(&fresh, g_path, msg, sizeof msg), PARAM_FILE_LOADED);
     assert_memory_equal(fresh.img, g_pf.img, PARAM_FILE_BYTES);
-    /* And the same unit can be programmed once the file system lets us. */
-    assert_int_equal(param_file_prog(&g_pf, 8, a, 8), HAL_OK);
 }
 
 static void unusable_directory_is_refused_at_open(void **state)
@@ -204,7 +215,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(nor_rules, setup, teardown),
         cmocka_unit_test_setup_teardown(records_survive_a_restart, setup, teardown),
         cmocka_unit_test_setup_teardown(bad_size_is_ignored_until_the_next_save, setup, teardown),
-        cmocka_unit_test_setup_teardown(failed_write_changes_nothing, setup, teardown),
+        cmocka_unit_test_setup_teardown(failed_write_keeps_the_old_file_and_retries, setup, teardown),
         cmocka_unit_test_setup_teardown(unusable_directory_is_refused_at_open, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
