@@ -18,6 +18,10 @@ add_test(NAME linux_pty_replay_matches_sim
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pty_replay_test.py
         --linux $<TARGET_FILE:compass-linux> --sim ${COMPASS_SIM}
         --log ${CMAKE_SOURCE_DIR}/examples/example_seed12.log.csv)
+add_test(NAME linux_cli_and_signals
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_signals_test.py
+        --linux $<TARGET_FILE:compass-linux> --sim ${COMPASS_SIM}
+        --log ${CMAKE_SOURCE_DIR}/examples/example_seed12.log.csv)
 # 77: the test could not run here (e.g. no pseudo-terminals): reported as skipped.
 set_tests_properties(linux_param_kill9 linux_pty_replay_matches_sim PROPERTIES SKIP_RETURN_CODE 77
     TIMEOUT 300)
