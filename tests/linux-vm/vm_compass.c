@@ -53,7 +53,7 @@ static void set_attitude(double heading, double pitch, double roll, int iron)
 static double field_num(const char *s, int n)
 {
     char f[32];
-    return vm_nmea_field(s, n, f, sizeof f) && f[0] ? atof(f) : NAN;
+    return vm_nmea_field(s, n, f, sizeof f) && f[0] ? atof(f) : (double)NAN;
 }
 
 /* Over window_s from now: the largest deviation of HDG's heading from want and of XDR's
@@ -337,7 +337,7 @@ static int restart(void)
 static void check_kill_during_save(void)
 {
     static const unsigned delays_us[] = {0, 200, 500, 1000, 2000, 5000, 20000, 100000};
-    int olds = 0, news = 0, bad = 0, between = 0, whole = 1;
+    int olds = 0, news = 0, bad = 0, whole = 1;
     if (store_rate_10() != 0) {
         vm_report(0, "params.kill9", "could not store the initial record");
         return;
@@ -370,12 +370,11 @@ static void check_kill_during_save(void)
         const char *boot = wait_boot();
         int cfg_ok = boot && strstr(boot, ",CFG,OK,") && strstr(boot, ",CAL,OK,");
         int rate = rate_now();
-        /* Old record: rate 10 (the file as before, or an image between the flash
-         * operations of the save: the record store keeps the old record until the new one
-         * is committed). New record: rate 5. */
-        int verdict_old = rate == 10;
-        int verdict_new = rate == 5;
-        between += verdict_old && !same_as_old;
+        /* Old record: rate 10 and the file exactly as before (compass-linux replaces the
+         * file once for a whole SAVE). New record: rate 5 and a changed file. Anything
+         * else — an old rate from a changed file, another rate, a CORRUPT boot — fails. */
+        int verdict_old = rate == 10 && same_as_old;
+        int verdict_new = rate == 5 && !same_as_old;
         printf("kill -9 %u us after SAVE: killed=%d boot=%s rate=%d file %s (%ld bytes)\n", delays_us[i], killed,
                boot ? boot : "(none)", rate, same_as_old ? "unchanged" : "changed", now_n);
         if (!killed || !cfg_ok || !(verdict_old || verdict_new)) {
@@ -391,9 +390,9 @@ static void check_kill_during_save(void)
         }
     }
     vm_report(bad == 0 && whole && olds + news == (int)(sizeof delays_us / sizeof delays_us[0]), "params.kill9",
-              "%d kills during SAVE: %d restarts found the old record (%d of them after part of the save's flash "
-              "operations), %d the new one, %d neither; file always %u bytes: %d",
-              olds + news + bad, olds, between, news, bad, PARAMS_BYTES, whole);
+              "%d kills during SAVE: %d restarts found the old record (file unchanged), %d the new one, %d neither; "
+              "file always %u bytes: %d",
+              olds + news + bad, olds, news, bad, PARAMS_BYTES, whole);
 }
 
 void vm_compass(const struct vm_env *e)
