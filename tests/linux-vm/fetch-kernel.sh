@@ -54,7 +54,7 @@ if ! out=$(apt-get -q "${aptopts[@]}" update 2>&1); then
   skip "apt-get update of $mirror $suite failed (network?)"
 fi
 case $out in
-  *NO_PUBKEY*|*"not signed"*|*BADSIG*|*"is not valid"*|*"repository"*"is not signed"*)
+  *NO_PUBKEY*|*"not signed"*|*BADSIG*|*"is not valid"*)
     echo "$out" >&2; echo "fetch-kernel: signature check failed" >&2; exit 1;;
   *"Failed to fetch"*|*"Could not resolve"*|*"Temporary failure"*)
     echo "$out" >&2; skip "could not fetch the $suite index (network?)";;
