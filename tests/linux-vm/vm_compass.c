@@ -10,6 +10,7 @@
 #include "vm_io.h"
 
 #include <linux/can.h>
+#include <linux/can/error.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -238,7 +239,7 @@ static void check_can_commands(void)
     struct can_frame req = {.can_id = CAN_EFF_FLAG | (6u << 26) | ((0xEA00u | VM_DEVICE_ADDR) << 8) | VM_TESTER_ADDR,
                             .len = 3,
                             .data = {0x00, 0xEE, 0x00}};
-    int sent = write(can_fd, &req, sizeof req) == (ssize_t)sizeof req;
+    int sent = vm_io_can_send(&req) == 0;
     vm_io_pump(1.0);
     int answered = 0;
     for (size_t i = from; i < vm_io_frame_count(); i++) {
@@ -246,6 +247,54 @@ static void check_can_commands(void)
         answered += vm_n2k_pgn(f->id) == 60928u && (f->id & 0xFFu) == VM_DEVICE_ADDR;
     }
     vm_report(sent && answered >= 1, "can.iso_request", "request for PGN 60928 answered by %d claim(s)", answered);
+}
+
+static int heading_frames_since(size_t from)
+{
+    int n = 0;
+    for (size_t i = from; i < vm_io_frame_count(); i++) {
+        const struct vm_frame *f = vm_io_frame(i);
+        n += vm_n2k_pgn(f->id) == 127250u && (f->id & 0xFFu) == VM_DEVICE_ADDR;
+    }
+    return n;
+}
+
+/* The CAN status the device reports: INFO's CANERR sentence, read over serial. */
+static const char *can_status_line(void)
+{
+    return serial_command("PMCL,INFO", "$PMCL,INFO,CANERR,", 5.0);
+}
+
+/* Error frames as a CAN controller driver reports them (SocketCAN error classes), and the
+ * interface going down and up: counted, reported, and the node carries on. */
+static void check_can_faults(void)
+{
+    struct can_frame busoff = {.can_id = CAN_ERR_FLAG | CAN_ERR_BUSOFF | CAN_ERR_CRTL | CAN_ERR_CNT, .len = 8};
+    busoff.data[1] = CAN_ERR_CRTL_TX_PASSIVE;
+    busoff.data[6] = 200; /* TEC */
+    busoff.data[7] = 96;  /* REC */
+    int sent = vm_io_can_send(&busoff) == 0;
+    vm_io_pump(0.3);
+    const char *st = can_status_line();
+    vm_report(sent && st && strncmp(st, "$PMCL,INFO,CANERR,TEC,200,REC,96,BUS_OFF,BOFF,1,", 48) == 0,
+              "can.error.bus_off", "bus-off error frame (TEC 200, REC 96) %s: %s", sent ? "sent" : "NOT sent",
+              st ? st : "(no INFO,CANERR)");
+    struct can_frame restarted = {.can_id = CAN_ERR_FLAG | CAN_ERR_RESTARTED | CAN_ERR_CNT, .len = 8};
+    sent = vm_io_can_send(&restarted) == 0;
+    vm_io_pump(0.3);
+    st = can_status_line();
+    vm_report(sent && st && strncmp(st, "$PMCL,INFO,CANERR,TEC,0,REC,0,ACTIVE,BOFF,1,", 44) == 0,
+              "can.error.restarted", "controller-restarted error frame: %s", st ? st : "(no INFO,CANERR)");
+
+    /* vcan0 down for 1.5 s, then up: the periodic PGNs must come back. */
+    int down = system("ip link set vcan0 down") == 0;
+    vm_io_pump(1.5);
+    int up = system("ip link set vcan0 up") == 0;
+    size_t from = vm_io_frame_count();
+    vm_io_pump(5.0);
+    int resumed = heading_frames_since(from);
+    vm_report(down && up && resumed >= 10, "can.link_down_up", "%s down 1.5 s and up again: %d PGN 127250 in the 5 s after",
+              env->can_if, resumed);
 }
 
 /* Calibration over CAN with a soft- and hard-iron carrier. */
@@ -434,6 +483,7 @@ void vm_compass(const struct vm_env *e)
     check_attitude("heading.level", 30.0, 0.0, 0.0, 0, 0.1, 0.1);
     check_attitude("heading.tilted", 200.0, 12.0, -18.0, 0, 0.2, 0.2);
     check_can_commands();
+    check_can_faults();
 
     /* The iron: uncalibrated the heading must be clearly off, calibrated back to truth. */
     set_attitude(120.0, 0.0, 0.0, 1);

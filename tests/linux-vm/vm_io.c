@@ -272,7 +272,9 @@ void vm_io_pump(double timeout_s)
         if (poll(p, 2, ms) <= 0) {
             continue;
         }
-        if (p[0].revents & POLLIN) {
+        if (p[0].revents & (POLLIN | POLLERR)) {
+            /* A pending socket error (ENETDOWN while the interface is down) is cleared by
+             * the recv that reports it; left alone, poll would return at once forever. */
             struct can_frame cf;
             while (recv(io.can_fd, &cf, sizeof cf, MSG_DONTWAIT) == (ssize_t)sizeof cf) {
                 can_frame_in(&cf);
@@ -350,6 +352,15 @@ const char *vm_io_wait_reply(size_t *cursor, const char *prefix, double timeout_
     }
 }
 
+int vm_io_can_send(const struct can_frame *cf)
+{
+    if (write(io.can_fd, cf, sizeof *cf) != (ssize_t)sizeof *cf) {
+        return -1;
+    }
+    io.sent++;
+    return 0;
+}
+
 int vm_io_can_command(const char *text)
 {
     uint8_t msg[223];
@@ -377,10 +388,9 @@ int vm_io_can_command(const char *text)
         for (unsigned i = first; i < 8 && at < len; i++) {
             cf.data[i] = msg[at++];
         }
-        if (write(io.can_fd, &cf, sizeof cf) != (ssize_t)sizeof cf) {
+        if (vm_io_can_send(&cf) != 0) {
             return -1;
         }
-        io.sent++;
     }
     return 0;
 }

@@ -53,6 +53,9 @@ uint64_t vm_io_frames_sent(void);
 /* PGN 126720 fast-packet replies from the device to us, as text (manufacturer bytes
  * checked and stripped); wait as for lines. */
 const char *vm_io_wait_reply(size_t *cursor, const char *prefix, double timeout_s);
+/* One raw frame from us (counted in vm_io_frames_sent). */
+struct can_frame;
+int vm_io_can_send(const struct can_frame *cf);
 /* One command to the device over CAN (PGN 126720, fast packet, addressed). */
 int vm_io_can_command(const char *text);
 
