@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Static analysis of the product code (calib/, firmware/, host-sim/replay/), every finding
+# Static analysis of the product code (calib/, firmware/, host-sim/replay/, hal/linux/), every finding
 # an error: cppcheck (warning, performance, portability) and clang-tidy with the check set of
 # .clang-tidy (the static analyzer, bugprone-*, cert-*; exclusions explained there). Needs
 # build/host/compile_commands.json (the host preset, configured by scripts/test-all.sh).
@@ -7,7 +7,7 @@
 # the reason (cppcheck-suppress / NOLINT) — none are needed today.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-src=(calib/src firmware/src host-sim/replay)
+src=(calib/src firmware/src host-sim/replay hal/linux)
 cppcheck -q --enable=warning,performance,portability --std=c11 --error-exitcode=1 --inline-suppr \
   -j"$(nproc 2>/dev/null || echo 2)" -I calib/include -I firmware/include -I hal/include -I host-sim/replay \
   -DCOMPASS_VERSION='"0"' -DCOMPASS_BUILD_ID='"0"' "${src[@]}"

@@ -31,8 +31,7 @@ target_include_directories(compass_linux_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(compass_linux_hal PUBLIC compass_drivers compass_firmware compass_log_parser)
 # POSIX and Linux interfaces (signalfd, timerfd, getline, termios speeds) under -std=c11.
 target_compile_definitions(compass_linux_hal PUBLIC _GNU_SOURCE)
-# Diagnostics are cut to their buffers on purpose (snprintf), never overrun.
-target_compile_options(compass_linux_hal PRIVATE ${COMPASS_WARNINGS} -Wno-format-truncation)
+target_compile_options(compass_linux_hal PRIVATE ${COMPASS_WARNINGS})
 if(GPIOD_FOUND)
     target_compile_definitions(compass_linux_hal PRIVATE COMPASS_HAVE_GPIOD=1)
     target_include_directories(compass_linux_hal PRIVATE ${GPIOD_INCLUDE_DIRS})

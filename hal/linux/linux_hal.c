@@ -110,9 +110,9 @@ static void read_uid(struct linux_hal *lh)
     if (n != 32) {
         return;
     }
-    for (int i = 0; i < 16; i++) {
+    for (size_t i = 0; i < 16u; i++) {
         unsigned v;
-        char pair[3] = {hex[2 * i], hex[2 * i + 1], '\0'};
+        char pair[3] = {hex[2u * i], hex[2u * i + 1u], '\0'};
         if (sscanf(pair, "%2x", &v) != 1) {
             return;
         }

@@ -194,7 +194,7 @@ int param_file_erase(struct param_file *pf, uint32_t page)
     if (page >= PARAM_FILE_PAGE_COUNT) {
         return HAL_EINVAL;
     }
-    memset(pf->img + page * PARAM_FILE_PAGE_SIZE, 0xFF, PARAM_FILE_PAGE_SIZE);
+    memset(pf->img + (size_t)page * PARAM_FILE_PAGE_SIZE, 0xFF, PARAM_FILE_PAGE_SIZE);
     pf->dirty = 1;
     return HAL_OK;
 }

@@ -25,7 +25,7 @@
 #define PARAM_FILE_PAGE_SIZE 2048u
 #define PARAM_FILE_PAGE_COUNT 8u
 #define PARAM_FILE_PROG_SIZE 8u
-#define PARAM_FILE_BYTES (PARAM_FILE_PAGE_SIZE * PARAM_FILE_PAGE_COUNT)
+#define PARAM_FILE_BYTES ((size_t)PARAM_FILE_PAGE_SIZE * PARAM_FILE_PAGE_COUNT)
 
 struct param_file {
     char path[1024];
@@ -35,7 +35,7 @@ struct param_file {
     int dirty;             /* the image differs from the file */
     uint32_t commits;      /* atomic file replacements done */
     uint32_t commit_errors;
-    char last_error[256];  /* why the last commit failed */
+    char last_error[1280]; /* why the last commit failed (holds a whole path) */
 };
 
 enum param_file_open_status {
