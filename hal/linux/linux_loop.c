@@ -19,6 +19,7 @@
 struct loop {
     int sig_fd, timer_fd;
     uint64_t param_retry_us;
+    uint64_t serial_retry_us; /* a tty/pty that hung up is read again from then on */
     uint64_t period_us; /* polling tick (chips without data-ready) */
     uint64_t next_tick_us;
 };
@@ -96,6 +97,16 @@ int linux_loop_run(struct app *app, struct linux_hal *lh, const struct linux_opt
         }
         if (lh->can_on) {
             socketcan_maintain(&lh->can, now);
+        }
+        /* A pty whose other side went away (EIO) may get a new one: look again every
+         * second. stdin at end of file stays closed. */
+        if (lh->serial.rx_closed && lh->serial.owns_fd) {
+            if (l.serial_retry_us == 0) {
+                l.serial_retry_us = now + 1000000u;
+            } else if (now >= l.serial_retry_us) {
+                lh->serial.rx_closed = 0;
+                l.serial_retry_us = 0;
+            }
         }
         /* One pass per due replay row, with the serial input read before each: a row meets
          * the commands that came before it, as compass-sim delivers script lines between

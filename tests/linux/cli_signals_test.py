@@ -57,6 +57,11 @@ def main():
                ["/dev/i2c-77", os.strerror(2)])
         expect("missing SPI device", run(a.linux, "--spi-mag", "/dev/spidev9.9", "--spi-acc", "/dev/spidev9.8",
                                         "--params", params), 1, ["/dev/spidev9.9", os.strerror(2)])
+        # A file that is not an adapter: the ioctls fail and the message says which.
+        expect("not an I2C adapter", run(a.linux, "--i2c", "/dev/null", "--params", params), 1,
+               ["/dev/null", "I2C_FUNCS", os.strerror(25)])
+        expect("not a spidev device", run(a.linux, "--spi-mag", "/dev/null", "--spi-acc", "/dev/null",
+                                         "--params", params), 1, ["/dev/null", "mode 0"])
         expect("missing serial port", run(a.linux, "--replay", a.log, "--serial", "/dev/ttyNOPE3",
                                          "--params", params), 1, ["/dev/ttyNOPE3", os.strerror(2)])
         expect("missing log", run(a.linux, "--replay", os.path.join(work, "none.csv"), "--params", params), 1,
