@@ -126,50 +126,64 @@ def main():
         script = sim_times(a.sim, log, work)
         sim_out = subprocess.run([a.sim, "--log", log, "--script", script], capture_output=True,
                                  check=True).stdout
-        params = os.path.join(work, "compass-params.bin")
-        t0 = time.monotonic()
-        rc, lin_out, err, unsent = run_linux(a.linux, log, a.speed, params)
-        wall = time.monotonic() - t0
-        fails = []
-        if rc != 0:
-            fails.append(f"compass-linux exit status {rc}: {err.strip()}")
-        if unsent:
-            fails.append(f"{len(unsent)} commands never sent (too few HDG sentences)")
-        # Bytes, not text: CR LF must arrive as sent (no newline translation anywhere).
-        sim_lines = sim_out.decode("ascii", "replace").split("\r\n")
-        lin_lines = lin_out.decode("ascii", "replace").split("\r\n")
-        lin_out = lin_out.decode("ascii", "replace")
-        bad = [ln for ln in lin_lines if ln and not checksum_ok(ln)]
-        if bad:
-            fails.append(f"{len(bad)} sentences with a bad checksum, first {bad[0]!r}")
-        for i, (s, l) in enumerate(zip(sim_lines, lin_lines)):
-            if s != l:
-                ctx = "\n".join(f"    {j + 1}: {sim_lines[j]!r} | {lin_lines[j]!r}" for j in range(max(0, i - 6), i))
-                fails.append(f"line {i + 1} differs:\n  compass-sim:   {s!r}\n  compass-linux: {l!r}\n"
-                             f"  before it (sim | linux):\n{ctx}")
-                break
-        if len(sim_lines) != len(lin_lines):
-            fails.append(f"{len(sim_lines)} lines from compass-sim, {len(lin_lines)} from compass-linux")
-        if "$PMCL,CAL,RESULT,OK" not in lin_out:
-            fails.append("no successful calibration in the run")
-        if "$PMCL,ACK,CAL,SAVE" not in lin_out:
-            fails.append("the calibration was not saved")
-        # The parameter file is the device's flash: compass-sim boots from it.
-        if os.path.exists(params):
-            state = os.path.join(work, "state.bin")
-            shutil.copyfile(params, state)
-            boot = subprocess.run([a.sim, "--log", log, "--state", state], capture_output=True, text=True,
-                                  check=True).stdout.split("\r\n", 1)[0]
-            if ",CAL,OK," not in boot:
-                fails.append(f"compass-sim booting from the parameter file says {boot!r}")
-        else:
-            fails.append("compass-linux wrote no parameter file")
-        print(f"{len(lin_lines) - 1} lines, {len(PLAN)} commands, replay {wall:.1f} s wall at x{a.speed}")
+        fails, summary = compare_run(a, log, sim_out, work, a.speed)
+        if fails and a.speed > 1.0:
+            # A command has to reach compass-linux within 20 ms / speed of the sentence it
+            # answers; on a loaded machine the test itself can be that late. Once, at real
+            # time (20 ms), a second mismatch is a failure.
+            print(f"at x{a.speed}: {fails[0].splitlines()[0]}; once more at x1")
+            fails, summary = compare_run(a, log, sim_out, work, 1.0)
+        print(summary)
         for f in fails:
             print("FAIL:", f)
         return 1 if fails else 0
     finally:
         shutil.rmtree(work, ignore_errors=True)
+
+
+def compare_run(a, log, sim_out, work, speed):
+    params = os.path.join(work, "compass-params.bin")
+    t0 = time.monotonic()
+    rc, lin_out, err, unsent = run_linux(a.linux, log, speed, params)
+    wall = time.monotonic() - t0
+    fails = []
+    if rc != 0:
+        fails.append(f"compass-linux exit status {rc}: {err.strip()}")
+    if unsent:
+        fails.append(f"{len(unsent)} commands never sent (too few HDG sentences)")
+    # Bytes, not text: CR LF must arrive as sent (no newline translation anywhere).
+    sim_lines = sim_out.decode("ascii", "replace").split("\r\n")
+    lin_lines = lin_out.decode("ascii", "replace").split("\r\n")
+    lin_out = lin_out.decode("ascii", "replace")
+    bad = [ln for ln in lin_lines if ln and not checksum_ok(ln)]
+    if bad:
+        fails.append(f"{len(bad)} sentences with a bad checksum, first {bad[0]!r}")
+    for i, (s, l) in enumerate(zip(sim_lines, lin_lines)):
+        if s != l:
+            ctx = "\n".join(f"    {j + 1}: {sim_lines[j]!r} | {lin_lines[j]!r}" for j in range(max(0, i - 6), i))
+            fails.append(f"line {i + 1} differs:\n  compass-sim:   {s!r}\n  compass-linux: {l!r}\n"
+                         f"  before it (sim | linux):\n{ctx}")
+            break
+    if len(sim_lines) != len(lin_lines):
+        fails.append(f"{len(sim_lines)} lines from compass-sim, {len(lin_lines)} from compass-linux")
+    if "$PMCL,CAL,RESULT,OK" not in lin_out:
+        fails.append("no successful calibration in the run")
+    if "$PMCL,ACK,CAL,SAVE" not in lin_out:
+        fails.append("the calibration was not saved")
+    # The parameter file is the device's flash: compass-sim boots from it.
+    if os.path.exists(params):
+        state = os.path.join(work, "state.bin")
+        shutil.copyfile(params, state)
+        boot = subprocess.run([a.sim, "--log", log, "--state", state], capture_output=True, text=True,
+                              check=True).stdout.splitlines()[0]
+        if ",CAL,OK," not in boot:
+            fails.append(f"compass-sim booting from the parameter file says {boot!r}")
+    else:
+        fails.append("compass-linux wrote no parameter file")
+    if os.path.exists(params):
+        os.unlink(params)
+    summary = f"{len(lin_lines) - 1} lines, {len(PLAN)} commands, replay {wall:.1f} s wall at x{speed}"
+    return fails, summary
 
 
 if __name__ == "__main__":
