@@ -108,14 +108,19 @@ static vec3f_t heading_gradient(vec3f_t c, vec3f_t g, float step)
     return vec3f(out[0], out[1], out[2]);
 }
 
-float cal_predict_space_heading_error_deg(const struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n,
-                                    float residual_rms_ut, float dip_deg, int sphere_model)
+int cal_predict_space_begin(struct cal_predict_state *st, const struct ellipsoid_solution *sol, const vec3f_t *m_ut,
+                            int n, float residual_rms_ut, float dip_deg, int sphere_model)
 {
     const int np = sphere_model ? 4 : 9;
+    st->np = np;
+    st->sphere = sphere_model;
+    st->index = 0;
+    st->var_sum = 0.0f;
+    st->count = 0;
     if (n <= np || !isfinite(residual_rms_ut) || !isfinite(dip_deg)) {
-        return NAN;
+        return -1;
     }
-    float p[MAX_P];
+    float *p = st->p;
     params_of(sol, sphere_model, p);
 
     /* Normal matrix JᵀJ of the geometric fit. */
@@ -131,43 +136,55 @@ float cal_predict_space_heading_error_deg(const struct ellipsoid_solution *sol, 
         }
     }
     /* The covariance shape (JᵀJ)⁻¹ once, column by column (np Cholesky solves). */
-    float cov[MAX_P * MAX_P];
+    float *cov = st->cov;
     for (int c = 0; c < np; c++) {
         float a_copy[MAX_P * MAX_P], x[MAX_P];
         memcpy(a_copy, jtj, sizeof a_copy);
         memset(x, 0, sizeof x);
         x[c] = 1.0f;
         if (linalg_cholesky_solve(a_copy, x, np) != 0) {
-            return NAN;
+            return -1;
         }
         for (int r = 0; r < np; r++) {
             cov[r * np + c] = x[r];
         }
     }
     /* Noise from the residual, corrected for the degrees of freedom the fit absorbed. */
-    float sigma2 = residual_rms_ut * residual_rms_ut * (float)n / (float)(n - np);
+    st->sigma2 = residual_rms_ut * residual_rms_ut * (float)n / (float)(n - np);
 
     /* Test attitudes: the world field from the solution's own field and dip; each reading
      * is what the solved distortion would give, m = W⁻¹·b + h. */
-    mat3f_t winv;
-    if (!mat3f_inverse(&sol->w, &winv, 1e-6f)) {
-        return NAN;
+    if (!mat3f_inverse(&sol->w, &st->winv, 1e-6f)) {
+        return -1;
     }
-    const float f = sol->field_ut, cd = cosf(dip_deg * RAD_PER_DEG), sd = sinf(dip_deg * RAD_PER_DEG);
-    static const float tilts[3][2] = {{0.0f, 0.0f}, {45.0f, 0.0f}, {0.0f, 45.0f}};
-    float var_sum = 0.0f;
-    int count = 0;
-    for (int t = 0; t < 3; t++) {
+    st->hard_iron_ut = sol->hard_iron_ut;
+    st->f = sol->field_ut;
+    st->cd = cosf(dip_deg * RAD_PER_DEG);
+    st->sd = sinf(dip_deg * RAD_PER_DEG);
+    return 0;
+}
+
+#define PREDICT_TILTS 3
+#define PREDICT_HEADINGS 12
+
+int cal_predict_space_iterate(struct cal_predict_state *st, int max_attitudes)
+{
+    static const float tilts[PREDICT_TILTS][2] = {{0.0f, 0.0f}, {45.0f, 0.0f}, {0.0f, 45.0f}};
+    const int np = st->np, sphere_model = st->sphere;
+    const float *p = st->p, *cov = st->cov;
+    const float f = st->f, cd = st->cd, sd = st->sd;
+    for (int done = 0; done < max_attitudes && st->index < PREDICT_TILTS * PREDICT_HEADINGS; done++, st->index++) {
+        const int t = st->index / PREDICT_HEADINGS, k = st->index % PREDICT_HEADINGS;
         float cp = cosf(tilts[t][0] * RAD_PER_DEG), sp = sinf(tilts[t][0] * RAD_PER_DEG);
         float cr = cosf(tilts[t][1] * RAD_PER_DEG), sr = sinf(tilts[t][1] * RAD_PER_DEG);
-        for (int k = 0; k < 12; k++) {
+        {
             float psi = (float)k * 30.0f * RAD_PER_DEG, cy = cosf(psi), sy = sinf(psi);
             /* Body = (Rz(ψ)·Ry(θ)·Rx(φ))ᵀ·NED for the field (f cd, 0, f sd) and gravity. */
             vec3f_t n1 = vec3f(cy * f * cd, -sy * f * cd, f * sd);             /* Rzᵀ */
             vec3f_t n2 = vec3f(cp * n1.x - sp * n1.z, n1.y, sp * n1.x + cp * n1.z); /* Ryᵀ */
             vec3f_t b = vec3f(n2.x, cr * n2.y + sr * n2.z, -sr * n2.y + cr * n2.z); /* Rxᵀ */
             vec3f_t g = vec3f(-sp, cp * sr, cp * cr);
-            vec3f_t m = vec3f_add(mat3f_mul_vec(&winv, b), sol->hard_iron_ut);
+            vec3f_t m = vec3f_add(mat3f_mul_vec(&st->winv, b), st->hard_iron_ut);
             /* Heading gradient: d heading/d c (numerical) times d c/d p (analytic). */
             vec3f_t dc[MAX_P];
             corrected_gradient(p, sphere_model, m, dc);
@@ -184,9 +201,26 @@ float cal_predict_space_heading_error_deg(const struct ellipsoid_solution *sol, 
                 }
                 quad += grad[a] * row;
             }
-            var_sum += sigma2 * quad;
-            count++;
+            st->var_sum += st->sigma2 * quad;
+            st->count++;
         }
     }
-    return sqrtf(var_sum / (float)count);
+    return st->index < PREDICT_TILTS * PREDICT_HEADINGS;
+}
+
+float cal_predict_space_finish(const struct cal_predict_state *st)
+{
+    return sqrtf(st->var_sum / (float)st->count);
+}
+
+float cal_predict_space_heading_error_deg(const struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n,
+                                    float residual_rms_ut, float dip_deg, int sphere_model)
+{
+    struct cal_predict_state st;
+    if (cal_predict_space_begin(&st, sol, m_ut, n, residual_rms_ut, dip_deg, sphere_model) != 0) {
+        return NAN;
+    }
+    while (cal_predict_space_iterate(&st, PREDICT_TILTS * PREDICT_HEADINGS)) {
+    }
+    return cal_predict_space_finish(&st);
 }

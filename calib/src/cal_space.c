@@ -47,42 +47,18 @@ static enum cal_reason check_field(float natural_ut, float expected_ut, const st
     return (natural_ut >= CAL_FIELD_MIN_UT && natural_ut <= CAL_FIELD_MAX_UT) ? CAL_OK : CAL_FAIL_FIELD_IMPLAUSIBLE;
 }
 
-static enum cal_reason fit_full(const struct ellipsoid_acc *acc, float expected, const struct cal_space_options *opt,
-                                const vec3f_t *mag_ut, int n, struct ellipsoid_solution *sol)
-{
-    enum cal_reason r = ellipsoid_fit_solve(acc, expected, sol);
-    if (r == CAL_OK) {
-        r = check_field(sol->natural_field_ut, expected, opt);
-    }
-    if (r == CAL_OK) {
-        r = ellipsoid_fit_refine(sol, mag_ut, n, opt->refine_iterations);
-    }
-    if (r == CAL_OK && !(sol->axis_ratio <= ELLIPSOID_MAX_AXIS_RATIO)) {
-        r = CAL_FAIL_SOFT_IRON_IMPLAUSIBLE;
-    }
-    return r;
-}
+/* ---- the solve in stages (cal_space.h): cal_space_solve() is their sequence ---- */
 
-static enum cal_reason fit_sphere(const struct ellipsoid_acc *acc, float expected, const struct cal_space_options *opt,
-                                  const vec3f_t *mag_ut, int n, struct ellipsoid_solution *sol)
+enum cal_reason cal_space_stage_begin(struct cal_space_work *w, const struct ellipsoid_acc *acc, const vec3f_t *mag_ut,
+                                      const vec3f_t *acc_g, int n, const struct cal_space_options *opt,
+                                      struct cal_result *out)
 {
-    enum cal_reason r = ellipsoid_fit_solve_sphere(acc, expected, sol);
-    if (r == CAL_OK) {
-        r = check_field(sol->natural_field_ut, expected, opt);
-    }
-    if (r == CAL_OK) {
-        r = ellipsoid_fit_refine_sphere(sol, mag_ut, n, opt->refine_iterations);
-    }
-    if (r == CAL_OK) {
-        r = check_field(sol->natural_field_ut, expected, opt);
-    }
-    return r;
-}
-
-enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *mag_ut,
-                                const vec3f_t *acc_g, int n, const struct cal_space_options *opt,
-                                struct cal_result *out)
-{
+    w->acc = acc;
+    w->mag_ut = mag_ut;
+    w->acc_g = acc_g;
+    w->n = n;
+    w->opt = opt;
+    w->out = out;
     cal_quality_reset(&out->quality);
     out->hard_iron_ut = vec3f(0.0f, 0.0f, 0.0f);
     out->soft_w = mat3f_identity();
@@ -103,16 +79,68 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
             return fail(out, CAL_FAIL_INVALID_INPUT);
         }
     }
-    float expected = (opt->expected_field_ut > 0.0f && isfinite(opt->expected_field_ut))
-                         ? opt->expected_field_ut
-                         : 0.0f;
-    /* Two models from the same accumulator: the full ellipsoid (9 terms: hard iron and
-     * symmetric soft iron) and the sphere (4: hard iron and scale). */
-    struct ellipsoid_solution full, sphere;
-    enum cal_reason r_full = fit_full(acc, expected, opt, mag_ut, n, &full);
-    enum cal_reason r_sphere = fit_sphere(acc, expected, opt, mag_ut, n, &sphere);
-    float rms_full = (r_full == CAL_OK) ? ellipsoid_residual_rms_ut(&full, mag_ut, n) : INFINITY;
-    float rms_sphere = (r_sphere == CAL_OK) ? ellipsoid_residual_rms_ut(&sphere, mag_ut, n) : INFINITY;
+    w->expected = (opt->expected_field_ut > 0.0f && isfinite(opt->expected_field_ut))
+                      ? opt->expected_field_ut
+                      : 0.0f;
+    return CAL_OK;
+}
+
+/* Two models from the same accumulator: the full ellipsoid (9 terms: hard iron and
+ * symmetric soft iron) and the sphere (4: hard iron and scale). The full one: algebraic
+ * solve, field check, then the refinement (one LM iteration per cal_space_stage_full_refine). */
+void cal_space_stage_full_solve(struct cal_space_work *w)
+{
+    enum cal_reason r = ellipsoid_fit_solve(w->acc, w->expected, &w->full);
+    if (r == CAL_OK) {
+        r = check_field(w->full.natural_field_ut, w->expected, w->opt);
+    }
+    if (r == CAL_OK) {
+        r = ellipsoid_fit_refine_begin(&w->refine, &w->full, w->mag_ut, w->n, w->opt->refine_iterations);
+    }
+    w->r_full = r;
+}
+
+int cal_space_stage_full_refine(struct cal_space_work *w)
+{
+    if (w->r_full != CAL_OK) {
+        return 0;
+    }
+    if (ellipsoid_fit_refine_iterate(&w->refine, w->mag_ut, w->n)) {
+        return 1;
+    }
+    enum cal_reason r = ellipsoid_fit_refine_finish(&w->refine, &w->full);
+    if (r == CAL_OK && !(w->full.axis_ratio <= ELLIPSOID_MAX_AXIS_RATIO)) {
+        r = CAL_FAIL_SOFT_IRON_IMPLAUSIBLE;
+    }
+    w->r_full = r;
+    return 0;
+}
+
+void cal_space_stage_sphere(struct cal_space_work *w)
+{
+    struct ellipsoid_solution *sol = &w->sphere;
+    enum cal_reason r = ellipsoid_fit_solve_sphere(w->acc, w->expected, sol);
+    if (r == CAL_OK) {
+        r = check_field(sol->natural_field_ut, w->expected, w->opt);
+    }
+    if (r == CAL_OK) {
+        r = ellipsoid_fit_refine_sphere(sol, w->mag_ut, w->n, w->opt->refine_iterations);
+    }
+    if (r == CAL_OK) {
+        r = check_field(sol->natural_field_ut, w->expected, w->opt);
+    }
+    w->r_sphere = r;
+}
+
+enum cal_reason cal_space_stage_select(struct cal_space_work *w)
+{
+    const vec3f_t *mag_ut = w->mag_ut;
+    const int n = w->n;
+    struct cal_result *out = w->out;
+    struct cal_quality *q = &out->quality;
+    const enum cal_reason r_full = w->r_full, r_sphere = w->r_sphere;
+    float rms_full = (r_full == CAL_OK) ? ellipsoid_residual_rms_ut(&w->full, mag_ut, n) : INFINITY;
+    float rms_sphere = (r_sphere == CAL_OK) ? ellipsoid_residual_rms_ut(&w->sphere, mag_ut, n) : INFINITY;
     /* Parsimony: the soft-iron terms are kept only when they explain at least half of what
      * the sphere leaves (rms ≤ rms_sphere / 2); below that they are fitting noise or a
      * non-uniform field, and the sphere is the more accurate of the two. When the full
@@ -125,25 +153,38 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
                            r_full == CAL_FAIL_SOFT_IRON_IMPLAUSIBLE);
         if (!recoverable || r_sphere != CAL_OK) {
             if (r_full == CAL_FAIL_FIELD_IMPLAUSIBLE || r_full == CAL_FAIL_SOFT_IRON_IMPLAUSIBLE) {
-                q->field_ut = full.natural_field_ut;
+                q->field_ut = w->full.natural_field_ut;
             }
             return fail(out, r_full);
         }
         use_sphere = 1;
     }
-    struct ellipsoid_solution sol = use_sphere ? sphere : full;
+    w->use_sphere = use_sphere;
+    w->sol = use_sphere ? w->sphere : w->full;
+    const struct ellipsoid_solution *sol = &w->sol;
     q->hard_iron_only = use_sphere;
-    q->field_ut = sol.field_ut;
+    q->field_ut = sol->field_ut;
     q->residual_rms_ut = use_sphere ? rms_sphere : rms_full;
-    q->residual_pct = 100.0f * q->residual_rms_ut / sol.field_ut;
+    q->residual_pct = 100.0f * q->residual_rms_ut / sol->field_ut;
 
-    q->coverage_pct = cal_sphere_coverage_corrected_pct(&sol.w, sol.hard_iron_ut, mag_ut, n);
-    if (!(q->residual_pct <= opt->max_residual_pct)) {
+    q->coverage_pct = cal_sphere_coverage_corrected_pct(&sol->w, sol->hard_iron_ut, mag_ut, n);
+    if (!(q->residual_pct <= w->opt->max_residual_pct)) {
         /* A sphere standing in for a failed full fit that does not fit either: the full
          * fit's reason (e.g. NOT_ELLIPSOID) says more than "residual too large". */
         return fail(out, (use_sphere && r_full != CAL_OK) ? r_full : CAL_FAIL_RESIDUAL_TOO_LARGE);
     }
+    return CAL_OK;
+}
 
+enum cal_reason cal_space_stage_rotation(struct cal_space_work *w)
+{
+    const vec3f_t *mag_ut = w->mag_ut, *acc_g = w->acc_g;
+    const int n = w->n;
+    const struct cal_space_options *opt = w->opt;
+    struct cal_result *out = w->out;
+    struct cal_quality *q = &out->quality;
+    const struct ellipsoid_solution *solp = &w->sol;
+#define sol (*solp)
     mat3f_t rot = mat3f_identity();
     float sin_dip = NAN;
     const int separate = (opt->rotation_mag_ut != NULL && opt->rotation_acc_g != NULL);
@@ -198,17 +239,49 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
         sin_dip = s / (float)n;
         q->dip_deg = asinf(fminf(fmaxf(sin_dip, -1.0f), 1.0f)) * DEG_PER_RAD;
     }
-    /* Expected heading error from the fit's own covariance (cal_predict.h); where that is
-     * not defined, the residual-only estimate. */
+#undef sol
+    w->rot = rot;
+    w->sin_dip = sin_dip;
+    w->rotation_done = rotation_done;
+    w->rot_se_deg = rot_se_deg;
+    return CAL_OK;
+}
+
+/* Expected heading error from the fit's own covariance (cal_predict.h); where that is not
+ * defined, the residual-only estimate (in cal_space_stage_finish). */
+void cal_space_stage_predict_begin(struct cal_space_work *w)
+{
+    const struct cal_space_options *opt = w->opt;
+    const struct cal_quality *q = &w->out->quality;
     float noise_ut = q->residual_rms_ut;
     if (opt->point_noise_ut > 0.0f && isfinite(opt->point_noise_ut)) {
         /* The predictor corrects the residual for the fit's degrees of freedom; bring the
          * known per-point noise to the same footing (|r| of a point ~ one axis' noise). */
-        float np = use_sphere ? 4.0f : 9.0f;
-        float floor_rms = opt->point_noise_ut * sqrtf(fmaxf((float)n - np, 1.0f) / (float)n);
+        float np = w->use_sphere ? 4.0f : 9.0f;
+        float floor_rms = opt->point_noise_ut * sqrtf(fmaxf((float)w->n - np, 1.0f) / (float)w->n);
         noise_ut = fmaxf(noise_ut, floor_rms);
     }
-    q->heading_error_deg = cal_predict_space_heading_error_deg(&sol, mag_ut, n, noise_ut, q->dip_deg, use_sphere);
+    w->noise_ut = noise_ut;
+    w->predict_ok = cal_predict_space_begin(&w->predict, &w->sol, w->mag_ut, w->n, noise_ut, q->dip_deg,
+                                            w->use_sphere) == 0;
+}
+
+int cal_space_stage_predict(struct cal_space_work *w, int max_attitudes)
+{
+    return w->predict_ok && cal_predict_space_iterate(&w->predict, max_attitudes);
+}
+
+enum cal_reason cal_space_stage_finish(struct cal_space_work *w)
+{
+    const struct cal_space_options *opt = w->opt;
+    struct cal_result *out = w->out;
+    struct cal_quality *q = &out->quality;
+    const struct ellipsoid_solution *solp = &w->sol;
+#define sol (*solp)
+    const int use_sphere = w->use_sphere, rotation_done = w->rotation_done, n = w->n;
+    const float sin_dip = w->sin_dip, rot_se_deg = w->rot_se_deg, noise_ut = w->noise_ut;
+    const mat3f_t rot = w->rot;
+    q->heading_error_deg = w->predict_ok ? cal_predict_space_finish(&w->predict) : NAN;
     if (!isfinite(q->heading_error_deg)) {
         float horiz = sol.field_ut * sqrtf(fmaxf(1.0f - sin_dip * sin_dip, 1e-4f));
         /* The magnitude fit absorbs 9 degrees of freedom of the residuals. */
@@ -236,9 +309,36 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
     out->rotation = rot;
     mat3f_t a = mat3f_mul(&rot, &sol.w);
     onsite_params_from_hard_soft(&out->params, &a, sol.hard_iron_ut);
+#undef sol
     if (!onsite_params_valid(&out->params)) {
         return fail(out, CAL_FAIL_NUMERICAL);
     }
     q->reason = CAL_OK;
     return CAL_OK;
+}
+
+enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *mag_ut,
+                                const vec3f_t *acc_g, int n, const struct cal_space_options *opt,
+                                struct cal_result *out)
+{
+    struct cal_space_work w;
+    enum cal_reason r = cal_space_stage_begin(&w, acc, mag_ut, acc_g, n, opt, out);
+    if (r != CAL_OK) {
+        return r;
+    }
+    cal_space_stage_full_solve(&w);
+    while (cal_space_stage_full_refine(&w)) {
+    }
+    cal_space_stage_sphere(&w);
+    r = cal_space_stage_select(&w);
+    if (r == CAL_OK) {
+        r = cal_space_stage_rotation(&w);
+    }
+    if (r == CAL_OK) {
+        cal_space_stage_predict_begin(&w);
+        while (cal_space_stage_predict(&w, 36)) {
+        }
+        r = cal_space_stage_finish(&w);
+    }
+    return r;
 }

@@ -29,8 +29,8 @@ static float cost_of(const float *p, const vec3f_t *m, int n, float inv_field)
     return c;
 }
 
-enum cal_reason ellipsoid_fit_refine(struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n,
-                                     int max_iter)
+enum cal_reason ellipsoid_fit_refine_begin(struct ellipsoid_refine_state *st, const struct ellipsoid_solution *sol,
+                                           const vec3f_t *m_ut, int n, int max_iter)
 {
     if (n < ELLIPSOID_TERMS) {
         return CAL_FAIL_TOO_FEW_POINTS;
@@ -46,21 +46,38 @@ enum cal_reason ellipsoid_fit_refine(struct ellipsoid_solution *sol, const vec3f
     if (max_iter > MAX_ITER) {
         max_iter = MAX_ITER;
     }
-    const float inv_field = 1.0f / sol->field_ut;
+    st->max_iter = max_iter;
+    st->it = 0;
+    st->field_ut = sol->field_ut;
+    st->inv_field = 1.0f / sol->field_ut;
+    const float inv_field = st->inv_field;
     /* Scaled parameters: h/M, and W/M·M = W (maps m/M to unit length). */
-    float p[NP] = {
-        sol->hard_iron_ut.x * inv_field, sol->hard_iron_ut.y * inv_field,
-        sol->hard_iron_ut.z * inv_field,
-        sol->w.m[0][0], sol->w.m[1][1], sol->w.m[2][2],
-        0.5f * (sol->w.m[0][1] + sol->w.m[1][0]), 0.5f * (sol->w.m[0][2] + sol->w.m[2][0]),
-        0.5f * (sol->w.m[1][2] + sol->w.m[2][1]),
-    };
-    float cost = cost_of(p, m_ut, n, inv_field);
-    if (!isfinite(cost)) {
+    float *p = st->p;
+    p[0] = sol->hard_iron_ut.x * inv_field;
+    p[1] = sol->hard_iron_ut.y * inv_field;
+    p[2] = sol->hard_iron_ut.z * inv_field;
+    p[3] = sol->w.m[0][0];
+    p[4] = sol->w.m[1][1];
+    p[5] = sol->w.m[2][2];
+    p[6] = 0.5f * (sol->w.m[0][1] + sol->w.m[1][0]);
+    p[7] = 0.5f * (sol->w.m[0][2] + sol->w.m[2][0]);
+    p[8] = 0.5f * (sol->w.m[1][2] + sol->w.m[2][1]);
+    st->cost = cost_of(p, m_ut, n, inv_field);
+    if (!isfinite(st->cost)) {
         return CAL_FAIL_NUMERICAL;
     }
-    float lambda = 1e-3f;
-    for (int it = 0; it < max_iter; it++) {
+    st->lambda = 1e-3f;
+    return CAL_OK;
+}
+
+int ellipsoid_fit_refine_iterate(struct ellipsoid_refine_state *st, const vec3f_t *m_ut, int n)
+{
+    if (st->it >= st->max_iter) {
+        return 0;
+    }
+    float *p = st->p;
+    const float inv_field = st->inv_field;
+    {
         float jtj[NP * NP], jtr[NP];
         memset(jtj, 0, sizeof(jtj));
         memset(jtr, 0, sizeof(jtr));
@@ -100,12 +117,12 @@ enum cal_reason ellipsoid_fit_refine(struct ellipsoid_solution *sol, const vec3f
             float lhs[NP * NP], step[NP];
             memcpy(lhs, jtj, sizeof(lhs));
             for (int a = 0; a < NP; a++) {
-                lhs[a * NP + a] *= 1.0f + lambda;
+                lhs[a * NP + a] *= 1.0f + st->lambda;
                 lhs[a * NP + a] += 1e-12f;
                 step[a] = -jtr[a];
             }
             if (linalg_cholesky_solve(lhs, step, NP) != 0) {
-                lambda *= 10.0f;
+                st->lambda *= 10.0f;
                 continue;
             }
             float trial[NP];
@@ -113,23 +130,31 @@ enum cal_reason ellipsoid_fit_refine(struct ellipsoid_solution *sol, const vec3f
                 trial[a] = p[a] + step[a];
             }
             float c = cost_of(trial, m_ut, n, inv_field);
-            if (isfinite(c) && c < cost) {
-                float gain = cost - c;
-                memcpy(p, trial, sizeof(p));
+            if (isfinite(c) && c < st->cost) {
+                float gain = st->cost - c;
+                memcpy(p, trial, sizeof(trial));
                 improved = 1;
-                lambda = fmaxf(lambda * 0.1f, 1e-7f);
-                if (gain <= 1e-6f * cost) {
-                    it = max_iter;   /* converged to float resolution */
+                st->lambda = fmaxf(st->lambda * 0.1f, 1e-7f);
+                if (gain <= 1e-6f * st->cost) {
+                    st->it = st->max_iter;   /* converged to float resolution */
                 }
-                cost = c;
+                st->cost = c;
             } else {
-                lambda *= 10.0f;
+                st->lambda *= 10.0f;
             }
         }
         if (!improved) {
-            break;
+            st->it = st->max_iter;   /* no step lowers the cost: stop */
+            return 0;
         }
     }
+    st->it++;
+    return st->it < st->max_iter;
+}
+
+enum cal_reason ellipsoid_fit_refine_finish(const struct ellipsoid_refine_state *st, struct ellipsoid_solution *sol)
+{
+    const float *p = st->p;
     mat3f_t w = w_from_params(p);
     float emin, emax;
     /* Positive definiteness must survive the refinement; fall back otherwise. */
@@ -145,9 +170,22 @@ enum cal_reason ellipsoid_fit_refine(struct ellipsoid_solution *sol, const vec3f
     emin = eig[0];
     emax = eig[2];
     sol->w = w;
-    sol->hard_iron_ut = vec3f(p[0] * sol->field_ut, p[1] * sol->field_ut, p[2] * sol->field_ut);
+    sol->hard_iron_ut = vec3f(p[0] * st->field_ut, p[1] * st->field_ut, p[2] * st->field_ut);
     sol->axis_ratio = emax / emin;
     return CAL_OK;
+}
+
+enum cal_reason ellipsoid_fit_refine(struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n,
+                                     int max_iter)
+{
+    struct ellipsoid_refine_state st;
+    enum cal_reason r = ellipsoid_fit_refine_begin(&st, sol, m_ut, n, max_iter);
+    if (r != CAL_OK) {
+        return r;
+    }
+    while (ellipsoid_fit_refine_iterate(&st, m_ut, n)) {
+    }
+    return ellipsoid_fit_refine_finish(&st, sol);
 }
 
 float ellipsoid_residual_rms_ut(const struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n)

@@ -8,6 +8,7 @@
 
 #include "firmware/app_boot.h"
 #include "firmware/app_can.h"
+#include "firmware/cal_solve_job.h"
 #include "firmware/commands.h"
 #include "firmware/commands_factory_session.h"
 #include "firmware/reply.h"
@@ -28,12 +29,15 @@ void app_init(struct app *app, const struct hal *hal)
     app_can_init(app);
 }
 
+/* While a solve job runs the reader takes no byte: the next command waits in the board's
+ * receive ring (docs/protocol.md), so a script CAL,END then CAL,SAVE works as before. One
+ * byte a read, so that a line that starts a job leaves the bytes behind it in the ring. */
 static void poll_serial(struct app *app)
 {
     const struct hal *hal = app->hal;
-    uint8_t buf[64];
+    uint8_t buf[1];
     int n;
-    while ((n = hal->serial_read(hal->ctx, buf, sizeof buf)) > 0) {
+    while (!app_solve_busy(app) && (n = hal->serial_read(hal->ctx, buf, sizeof buf)) > 0) {
         for (int i = 0; i < n; i++) {
             switch (line_reader_feed(&app->rx, buf[i])) {
             case LINE_READY:
@@ -79,6 +83,13 @@ void app_poll(struct app *app)
     }
     if (!got) {
         app_output_if_lost(app, hal->now_us(hal->ctx));
+    }
+    /* One bounded step of a running solve job, after every sample that was due (so the
+     * job never delays an output epoch by more than one step, and always progresses). */
+    if (app_solve_busy(app)) {
+        app_can_session_route(app, 1);
+        commands_report_cal_event(app, cal_solve_job_step(&app->cal, &app->model));
+        app_can_session_route(app, 0);
     }
     if (hal->watchdog_kick) {
         hal->watchdog_kick(hal->ctx);

@@ -262,7 +262,9 @@ void app_can_poll(struct app *app)
     if (n2k_claim_poll(&c->claim, now(app))) {
         remember_address(app);
     }
-    for (int i = 0; i < MAX_RX_PER_POLL && hal->can_recv(hal->ctx, &f) == 1; i++) {
+    /* While a solve job runs, frames wait in the driver's queue (commands are deferred as
+     * on the serial port). */
+    for (int i = 0; i < MAX_RX_PER_POLL && !app_solve_busy(app) && hal->can_recv(hal->ctx, &f) == 1; i++) {
         c->n.rx_frames++;
         handle_frame(app, &f, now(app));
     }
@@ -274,7 +276,7 @@ void app_can_poll(struct app *app)
         remember_address(app);
     }
     n2k_fast_rx_expire(&c->fast_rx, t);
-    if (app->cal.state != CAL_SESSION_COLLECTING) {
+    if (app->cal.state != CAL_SESSION_COLLECTING && app->cal.state != CAL_SESSION_SOLVING) {
         c->session_active = 0;
     }
 }
@@ -374,7 +376,7 @@ void app_can_session_route(struct app *app, int on)
 {
     struct app_can *c = &app->can;
     c->reply_dst = (on && c->session_active) ? c->session_dst : APP_CAN_NO_ROUTE;
-    if (!on && app->cal.state != CAL_SESSION_COLLECTING) {
+    if (!on && app->cal.state != CAL_SESSION_COLLECTING && app->cal.state != CAL_SESSION_SOLVING) {
         c->session_active = 0;
     }
 }

@@ -5,6 +5,7 @@
 
 #include "calib/attitude.h"
 #include "firmware/cal_session_plane.h"
+#include "firmware/cal_solve_job.h"
 #include "calib/angles.h"
 
 
@@ -206,7 +207,7 @@ enum cal_event cal_session_sample(struct cal_session *s, uint64_t t_us, const st
         rotation_sample(s, t_us, mag_sensor_ut, acc_sensor_g);
     } else if (s->mode == ONSITE_PLANE_CIRCLE) {
         if (session_plane_circle_sample(s, r, model)) {
-            cal_session_end(s, model);
+            cal_solve_job_start(s);   /* the main loop steps it; CAL_EVENT_SOLVED at the end */
             return CAL_EVENT_AUTO_END;
         }
     }
@@ -266,26 +267,35 @@ static void retained_point_sensor(const struct cal_session *s, const struct comp
 /* The disturbance reference of the pending record: the corrected field magnitude and dip
  * of the retained points, each taken through the model the pending record would make (so
  * it is what the main loop will see after SAVE). Space modes keep the solve's field and,
- * when the rotation recovery fitted one, its dip. */
-static void fill_disturbance_reference(struct cal_session *s, const struct compass_model *model)
+ * when the rotation recovery fitted one, its dip. In pieces of retained points (the job
+ * steps them), the sums in s->job. */
+int cal_session_retained_count(const struct cal_session *s) { return retained(s)->n; }
+
+void cal_session_reference_points(struct cal_session *s, const struct compass_model *model, int from, int to)
 {
     struct onsite_record *r = &s->pending;
     struct compass_model pending_model = *model;
     onsite_record_to_model(r, &pending_model);
-    float field_sum = 0.0f, dip_sum = 0.0f;
-    int n = 0;
-    for (int i = 0; i < retained(s)->n; i++) {
+    struct cal_solve_job *j = &s->job;
+    for (int i = from; i < to && i < retained(s)->n; i++) {
         vec3f_t mag_sensor_ut, acc_sensor_g;
         retained_point_sensor(s, model, i, &mag_sensor_ut, &acc_sensor_g);
         struct compass_reading c;
         compass_correct_from_sensor(&pending_model, mag_sensor_ut, acc_sensor_g,
                                     COMPASS_MAG_VALID | COMPASS_ACC_VALID, &c);
         if (isfinite(c.dip_deg)) {
-            field_sum += c.field_ut;
-            dip_sum += c.dip_deg;
-            n++;
+            j->field_sum += c.field_ut;
+            j->dip_sum += c.dip_deg;
+            j->ref_n++;
         }
     }
+}
+
+void cal_session_reference_finish(struct cal_session *s)
+{
+    struct onsite_record *r = &s->pending;
+    const float field_sum = s->job.field_sum, dip_sum = s->job.dip_sum;
+    const int n = s->job.ref_n;
     const struct cal_quality *q = &s->result.quality;
     if (is_plane_mode(s->mode)) {
         r->field_ut = n ? field_sum / (float)n : 0.0f;
@@ -296,7 +306,7 @@ static void fill_disturbance_reference(struct cal_session *s, const struct compa
     }
 }
 
-static void fill_pending(struct cal_session *s, const struct compass_model *model)
+void cal_session_fill_pending_record(struct cal_session *s)
 {
     struct onsite_record *r = &s->pending;
     const struct cal_quality *q = &s->result.quality;
@@ -310,33 +320,15 @@ static void fill_pending(struct cal_session *s, const struct compass_model *mode
     if (is_plane_mode(s->mode)) {
         session_plane_fill_pending(s);
     }
-    fill_disturbance_reference(s, model);
+    s->job.field_sum = 0.0f;
+    s->job.dip_sum = 0.0f;
+    s->job.ref_n = 0;
 }
 
 enum cal_reason cal_session_end(struct cal_session *s, const struct compass_model *model)
 {
-    s->capture.active = 0;
-    s->state = CAL_SESSION_SOLVED;
-    enum cal_reason why;
-    if (s->mode == ONSITE_SPACE_POINTS || s->mode == ONSITE_SPACE_ROTATION) {
-        const struct cal_point_buffer *p = &s->points.sensor;
-        struct cal_space_options opt;
-        cal_space_options_default(&opt);
-        opt.expected_field_ut = s->expected_field_ut;
-        opt.min_points = (s->mode == ONSITE_SPACE_POINTS) ? CAL_SPACE_POINTS_MIN : CAL_ROTATION_SAMPLES_MIN;
-        if (s->mode == ONSITE_SPACE_POINTS && p->n > 0) {
-            opt.point_noise_ut = sqrtf(s->point_var_sum_ut2 / (float)p->n);
-        }
-        if (s->mode == ONSITE_SPACE_ROTATION) {
-            opt.rotation_acc = &s->rot_acc;
-        }
-        why = cal_space_solve(&s->acc, p->mag_ut, p->acc_g, p->n, &opt, &s->result);
-    } else {
-        why = session_plane_solve(s, model);
+    cal_solve_job_start(s);
+    while (cal_solve_job_step(s, model) != CAL_EVENT_SOLVED) {
     }
-    s->result.quality.reason = why;
-    if (why == CAL_OK) {
-        fill_pending(s, model);
-    }
-    return why;
+    return s->result.quality.reason;
 }

@@ -14,6 +14,7 @@
 
 #include "calib/cal_quality.h"
 #include "firmware/app_api.h"
+#include "firmware/cal_solve_job.h"
 #include "firmware/command_args.h"
 #include "firmware/commands.h"
 #include "firmware/reply.h"
@@ -99,6 +100,8 @@ void commands_report_cal_event(struct app *app, enum cal_event ev)
         reply_progress(app, "PROGRESS");
         return;
     case CAL_EVENT_AUTO_END:
+        return;   /* the solve job runs; its result comes with CAL_EVENT_SOLVED */
+    case CAL_EVENT_SOLVED:
         cal_send_result(app);
         return;
     }
@@ -177,8 +180,10 @@ static void cal_end(struct app *app, struct args *a)
         reply_error(app, ERR_STATE, "NO_SESSION");
         return;
     }
-    cal_session_end(&app->cal, &app->model);
-    cal_send_result(app);
+    /* The solve runs as a job of bounded steps from the main loop (cal_solve_job.h); the
+     * RESULT goes out when it finishes, and the command reader takes no further line until
+     * then (docs/protocol.md). */
+    cal_solve_job_start(&app->cal);
 }
 
 static int store_onsite(struct app *app, const struct onsite_record *rec)

@@ -202,6 +202,19 @@ static void idle_until(const struct runner *r, uint64_t t_us)
     }
 }
 
+/* Between two samples the board's main loop also runs passes with no sample (its 1 kHz
+ * SysTick wakes it): while a calibration solve job runs, the replay gives it one such pass
+ * per millisecond of the gap (at least one), so a job steps as on the board. */
+#define SIM_JOB_PASS_US 1000u
+static void job_passes(uint64_t t_us)
+{
+    uint64_t gap = (t_us > g_replay.now_us) ? t_us - g_replay.now_us : 0u;
+    uint64_t passes = gap / SIM_JOB_PASS_US;
+    for (uint64_t k = 0; (k < passes || k == 0u) && app_solve_busy(&g_app); k++) {
+        app_poll(&g_app);
+    }
+}
+
 static void deliver_event(struct runner *r);
 
 static void deliver_can(struct runner *r)
@@ -374,6 +387,7 @@ int sim_run(const struct sim_io *io, const struct sim_options *opt)
             return 0;
         }
         idle_until(&r, to_clock_us(&r, row.t_s));
+        job_passes(to_clock_us(&r, row.t_s));
         advance_clock(to_clock_us(&r, row.t_s));
         fill_sample(&r, &row, &g_replay.pending);
         g_replay.has_pending = 1;
@@ -386,5 +400,13 @@ int sim_run(const struct sim_io *io, const struct sim_options *opt)
     }
     deliver_inputs(&r, NULL);
     app_poll(&g_app);
+    if (app_solve_busy(&g_app)) {
+        /* A job started at the end of the log still finishes, and the lines held behind
+         * it are read. */
+        for (int k = 0; k < 1000 && app_solve_busy(&g_app); k++) {
+            app_poll(&g_app);
+        }
+        app_poll(&g_app);
+    }
     return 0;
 }

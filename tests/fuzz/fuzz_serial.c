@@ -38,7 +38,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         off += n;
         poll_with_sample(&t_us);
     }
-    /* Still alive: a fresh line gets its answer. */
+    /* Still alive: a fresh line gets its answer (once a solve job the input started has
+     * finished: the reader holds lines while one runs; a job is a few dozen passes). */
+    for (int k = 0; k < 1000 && app_solve_busy(&app); k++) {
+        poll_with_sample(&t_us);
+    }
+    if (app_solve_busy(&app)) {
+        fuzz_fail("solve job did not finish in 1000 passes", board.tx, board.tx_len);
+    }
     fake_board_rx(&board, "\r\n$PMCL,GET,RATE\r\n");
     app_poll(&app);
     if (!fuzz_tx_has(&board, "$PMCL,ACK,GET,RATE,")) {

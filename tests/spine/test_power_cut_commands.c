@@ -35,6 +35,9 @@ static const char *cmd(const char *line)
     fake_board_rx(&board, line);
     fake_board_rx(&board, "\r\n");
     app_poll(&app);
+    while (app_solve_busy(&app)) {
+        app_poll(&app);   /* CAL,END: the solve job's steps, then its RESULT */
+    }
     return board.tx;
 }
 

@@ -25,4 +25,21 @@
 float cal_predict_space_heading_error_deg(const struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n,
                                     float residual_rms_ut, float dip_deg, int sphere_model);
 
+/* The same prediction, resumable, for a caller that spreads it over main-loop passes:
+ * begin (the normal matrix and its inverse: O(n·p² + p⁴)) → iterate (at most
+ * max_attitudes of the 36 test attitudes per call; 1 while some are left) → finish. The
+ * sequence gives exactly cal_predict_space_heading_error_deg() (which is that sequence);
+ * begin returns -1 where that returns NAN. State: ~420 B. */
+struct cal_predict_state {
+    float p[9], cov[81];
+    mat3f_t winv;
+    vec3f_t hard_iron_ut;
+    float f, cd, sd, sigma2, var_sum;
+    int np, sphere, index, count;
+};
+int cal_predict_space_begin(struct cal_predict_state *st, const struct ellipsoid_solution *sol, const vec3f_t *m_ut,
+                            int n, float residual_rms_ut, float dip_deg, int sphere_model);
+int cal_predict_space_iterate(struct cal_predict_state *st, int max_attitudes);
+float cal_predict_space_finish(const struct cal_predict_state *st);
+
 #endif /* CALIB_CAL_PREDICT_H */

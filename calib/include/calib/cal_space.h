@@ -13,6 +13,7 @@
 #ifndef CALIB_CAL_SPACE_H
 #define CALIB_CAL_SPACE_H
 
+#include "calib/cal_predict.h"
 #include "calib/cal_quality.h"
 #include "calib/cal_rotation_acc.h"
 #include "calib/ellipsoid_fit.h"
@@ -101,5 +102,49 @@ void cal_space_options_default(struct cal_space_options *opt);
 enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *mag_ut,
                                 const vec3f_t *acc_g, int n, const struct cal_space_options *opt,
                                 struct cal_result *out);
+
+/* The solve in stages, for a caller that spreads it over main-loop passes (the firmware's
+ * cal_solve_job.c); cal_space_solve() is exactly this sequence, so both give the same
+ * result bit for bit:
+ *     r = cal_space_stage_begin(&w, acc, mag_ut, acc_g, n, opt, out);   (input checks)
+ *     cal_space_stage_full_solve(&w);                 (10-term algebraic fit, field check)
+ *     while (cal_space_stage_full_refine(&w)) {}      (one LM iteration per call)
+ *     cal_space_stage_sphere(&w);                     (sphere fit and its refinement)
+ *     r = cal_space_stage_select(&w);                 (model choice, residual, coverage)
+ *     r = cal_space_stage_rotation(&w);               (rotation step, dip)
+ *     cal_space_stage_predict_begin(&w);              (covariance)
+ *     while (cal_space_stage_predict(&w, k)) {}       (k of the 36 test attitudes per call)
+ *     r = cal_space_stage_finish(&w);                 (prediction checks, eq. 8 params)
+ * A stage returning other than CAL_OK ends the solve with that reason (out is set as
+ * cal_space_solve() sets it). The inputs (acc, points, opt, out) must stay in place and
+ * unchanged until the end. struct cal_space_work: ~900 B. */
+struct cal_space_work {
+    const struct ellipsoid_acc *acc;
+    const vec3f_t *mag_ut, *acc_g;
+    int n;
+    const struct cal_space_options *opt;
+    struct cal_result *out;
+    float expected;
+    struct ellipsoid_solution full, sphere, sol;
+    enum cal_reason r_full, r_sphere;
+    int use_sphere;
+    struct ellipsoid_refine_state refine;
+    mat3f_t rot;
+    float sin_dip, rot_se_deg, noise_ut;
+    int rotation_done;
+    int predict_ok;
+    struct cal_predict_state predict;
+};
+enum cal_reason cal_space_stage_begin(struct cal_space_work *w, const struct ellipsoid_acc *acc, const vec3f_t *mag_ut,
+                                      const vec3f_t *acc_g, int n, const struct cal_space_options *opt,
+                                      struct cal_result *out);
+void cal_space_stage_full_solve(struct cal_space_work *w);
+int cal_space_stage_full_refine(struct cal_space_work *w);
+void cal_space_stage_sphere(struct cal_space_work *w);
+enum cal_reason cal_space_stage_select(struct cal_space_work *w);
+enum cal_reason cal_space_stage_rotation(struct cal_space_work *w);
+void cal_space_stage_predict_begin(struct cal_space_work *w);
+int cal_space_stage_predict(struct cal_space_work *w, int max_attitudes);
+enum cal_reason cal_space_stage_finish(struct cal_space_work *w);
 
 #endif /* CALIB_CAL_SPACE_H */

@@ -105,6 +105,21 @@ enum cal_reason ellipsoid_fit_solve(const struct ellipsoid_acc *acc, float expec
 enum cal_reason ellipsoid_fit_refine(struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n,
                                      int max_iter);
 
+/* The same refinement, resumable: one Levenberg-Marquardt iteration per
+ * ellipsoid_fit_refine_iterate() call (O(n · 100) flops), so a caller can spread it over
+ * main-loop passes. begin → iterate while it returns 1 → finish gives exactly what
+ * ellipsoid_fit_refine() gives (which is that sequence). The points must not change in
+ * between. begin returns CAL_OK or the refine's input errors; finish CAL_OK or NUMERICAL. */
+struct ellipsoid_refine_state {
+    float p[9];             /* h/M and the 6 of symmetric W */
+    float cost, lambda, inv_field, field_ut;
+    int it, max_iter;
+};
+enum cal_reason ellipsoid_fit_refine_begin(struct ellipsoid_refine_state *st, const struct ellipsoid_solution *sol,
+                                           const vec3f_t *m_ut, int n, int max_iter);
+int ellipsoid_fit_refine_iterate(struct ellipsoid_refine_state *st, const vec3f_t *m_ut, int n);
+enum cal_reason ellipsoid_fit_refine_finish(const struct ellipsoid_refine_state *st, struct ellipsoid_solution *sol);
+
 /* The reduced model, a sphere: hard iron h and one scale (W = (field/R)·I), from the same
  * accumulator: the 10-term residual restricted to the sphere's 5 terms (R·T, T mapping
  * (a, b, d) onto (a, a, a, 0, 0, 0, b, d)), smallest singular vector. Needs far less of the

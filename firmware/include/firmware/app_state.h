@@ -76,4 +76,10 @@ struct app {
     struct app_can can;              /* NMEA 2000 node (app_can.c) */
 };
 
+/* A calibration solve job runs (cal_solve_job.h): the command readers hold their input. */
+static inline int app_solve_busy(const struct app *app)
+{
+    return app->cal.state == CAL_SESSION_SOLVING;
+}
+
 #endif /* FIRMWARE_APP_STATE_H */

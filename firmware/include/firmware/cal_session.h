@@ -25,6 +25,7 @@ enum cal_session_state {
     CAL_SESSION_IDLE = 0,
     CAL_SESSION_COLLECTING,  /* START given: taking points / samples */
     CAL_SESSION_SOLVED,      /* END given: result held (OK or FAIL) until SAVE/ABORT/START */
+    CAL_SESSION_SOLVING,     /* END given: the solve job runs (cal_solve_job.h); samples ignored */
 };
 
 /* POINT capture: the next CAL_POINT_CAPTURE_US of samples are averaged. */
@@ -78,7 +79,19 @@ enum cal_event {
     CAL_EVENT_POINT_MOVED,    /* a capture finished and was refused: the board moved */
     CAL_EVENT_POINT_INVALID,  /* a capture finished with too few/invalid samples */
     CAL_EVENT_PROGRESS,       /* continuous mode: time for a PROGRESS report */
-    CAL_EVENT_AUTO_END,       /* plane circle: 360° covered, solved */
+    CAL_EVENT_AUTO_END,       /* plane circle: 360° covered, the solve job started */
+    CAL_EVENT_SOLVED,         /* the solve job finished: result in s->result (cal_solve_job.h) */
+};
+
+/* The resumable solve (cal_solve_job.c): stage, the space solve's inputs and work, the
+ * disturbance reference's running sums. */
+struct cal_solve_job {
+    int stage;
+    int index;                   /* disturbance reference: next retained point */
+    int ref_n;
+    float field_sum, dip_sum;
+    struct cal_space_options opt;
+    struct cal_space_work space;
 };
 
 struct cal_session {
@@ -112,6 +125,7 @@ struct cal_session {
     struct deviation_params deviation; /* PLANE_POINTS with references */
     struct cal_result plane_field_fit; /* PLANE_POINTS with references: the 2-D field fit */
     struct onsite_record pending;      /* what SAVE would store (valid when result OK) */
+    struct cal_solve_job job;          /* while CAL_SESSION_SOLVING */
 };
 
 /* Start a session in mode; expected_field_ut > 0 (and its dip) when the local field is
@@ -132,8 +146,16 @@ enum cal_event cal_session_sample(struct cal_session *s, uint64_t t_us, const st
                                   const struct compass_model *model);
 /* Stop collecting and solve with the active model (its mounting); the result is in
  * s->result (and s->pending when OK, with its disturbance reference taken through the
- * model the pending record would make). */
+ * model the pending record would make). All at once: cal_solve_job_start() and
+ * cal_solve_job_step() until done (the firmware steps the job from its main loop). */
 enum cal_reason cal_session_end(struct cal_session *s, const struct compass_model *model);
+/* Pieces of the solve for cal_solve_job.c. The pending record without its disturbance
+ * reference; then the reference over retained points [from, to) (sums in s->job), and
+ * its value once every point is in. */
+void cal_session_fill_pending_record(struct cal_session *s);
+int cal_session_retained_count(const struct cal_session *s);
+void cal_session_reference_points(struct cal_session *s, const struct compass_model *model, int from, int to);
+void cal_session_reference_finish(struct cal_session *s);
 /* Points so far and coverage (%). */
 int cal_session_points(const struct cal_session *s);
 float cal_session_coverage_pct(const struct cal_session *s);

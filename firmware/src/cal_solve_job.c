@@ -1,0 +1,122 @@
+/* The on-site solve as a state machine of bounded steps (cal_solve_job.h). Each case is
+ * one call (or one iteration) of the solve cal_session_end() used to run in one go. */
+#include "firmware/cal_solve_job.h"
+
+#include <math.h>
+
+#include "firmware/cal_session_plane.h"
+
+enum stage {
+    STAGE_NONE = 0,
+    STAGE_SPACE_BEGIN,      /* options, input checks */
+    STAGE_FULL_SOLVE,       /* 10-term algebraic fit */
+    STAGE_FULL_REFINE,      /* one Levenberg-Marquardt iteration per step */
+    STAGE_SPHERE,           /* sphere fit and its Gauss-Newton refinement */
+    STAGE_SELECT,           /* model choice, residuals, coverage */
+    STAGE_ROTATION,         /* rotation step, dip */
+    STAGE_PREDICT_BEGIN,    /* parameter covariance */
+    STAGE_PREDICT,          /* CAL_SOLVE_PREDICT_ATTITUDES_PER_STEP test attitudes per step */
+    STAGE_SPACE_FINISH,     /* prediction checks, eq. 8 parameters */
+    STAGE_PLANE,            /* the plane modes' fits (short) */
+    STAGE_PENDING,          /* the record SAVE would store */
+    STAGE_REFERENCE,        /* its disturbance reference, a few retained points per step */
+    STAGE_DONE,
+};
+
+void cal_solve_job_start(struct cal_session *s)
+{
+    s->capture.active = 0;
+    s->state = CAL_SESSION_SOLVING;
+    s->job.stage = (s->mode == ONSITE_SPACE_POINTS || s->mode == ONSITE_SPACE_ROTATION) ? STAGE_SPACE_BEGIN
+                                                                                      : STAGE_PLANE;
+}
+
+static void space_options(struct cal_session *s)
+{
+    const struct cal_point_buffer *p = &s->points.sensor;
+    struct cal_space_options *opt = &s->job.opt;
+    cal_space_options_default(opt);
+    opt->expected_field_ut = s->expected_field_ut;
+    opt->min_points = (s->mode == ONSITE_SPACE_POINTS) ? CAL_SPACE_POINTS_MIN : CAL_ROTATION_SAMPLES_MIN;
+    if (s->mode == ONSITE_SPACE_POINTS && p->n > 0) {
+        opt->point_noise_ut = sqrtf(s->point_var_sum_ut2 / (float)p->n);
+    }
+    if (s->mode == ONSITE_SPACE_ROTATION) {
+        opt->rotation_acc = &s->rot_acc;
+    }
+}
+
+/* The solve's reason is known: keep it, and go on to the record when it is OK. */
+static int solved(struct cal_session *s, enum cal_reason why)
+{
+    s->result.quality.reason = why;
+    return (why == CAL_OK) ? STAGE_PENDING : STAGE_DONE;
+}
+
+static int step(struct cal_session *s, const struct compass_model *model)
+{
+    struct cal_solve_job *j = &s->job;
+    struct cal_space_work *w = &j->space;
+    enum cal_reason r;
+    switch (j->stage) {
+    case STAGE_SPACE_BEGIN: {
+        const struct cal_point_buffer *p = &s->points.sensor;
+        space_options(s);
+        r = cal_space_stage_begin(w, &s->acc, p->mag_ut, p->acc_g, p->n, &j->opt, &s->result);
+        return (r == CAL_OK) ? STAGE_FULL_SOLVE : solved(s, r);
+    }
+    case STAGE_FULL_SOLVE:
+        cal_space_stage_full_solve(w);
+        return STAGE_FULL_REFINE;
+    case STAGE_FULL_REFINE:
+        return cal_space_stage_full_refine(w) ? STAGE_FULL_REFINE : STAGE_SPHERE;
+    case STAGE_SPHERE:
+        cal_space_stage_sphere(w);
+        return STAGE_SELECT;
+    case STAGE_SELECT:
+        r = cal_space_stage_select(w);
+        return (r == CAL_OK) ? STAGE_ROTATION : solved(s, r);
+    case STAGE_ROTATION:
+        r = cal_space_stage_rotation(w);
+        return (r == CAL_OK) ? STAGE_PREDICT_BEGIN : solved(s, r);
+    case STAGE_PREDICT_BEGIN:
+        cal_space_stage_predict_begin(w);
+        return STAGE_PREDICT;
+    case STAGE_PREDICT:
+        return cal_space_stage_predict(w, CAL_SOLVE_PREDICT_ATTITUDES_PER_STEP) ? STAGE_PREDICT : STAGE_SPACE_FINISH;
+    case STAGE_SPACE_FINISH:
+        return solved(s, cal_space_stage_finish(w));
+    case STAGE_PLANE:
+        return solved(s, session_plane_solve(s, model));
+    case STAGE_PENDING:
+        cal_session_fill_pending_record(s);
+        j->index = 0;
+        return STAGE_REFERENCE;
+    case STAGE_REFERENCE: {
+        int to = j->index + CAL_SOLVE_REFERENCE_POINTS_PER_STEP;
+        cal_session_reference_points(s, model, j->index, to);
+        j->index = to;
+        if (to < cal_session_retained_count(s)) {
+            return STAGE_REFERENCE;
+        }
+        cal_session_reference_finish(s);
+        return STAGE_DONE;
+    }
+    default:
+        return STAGE_DONE;
+    }
+}
+
+enum cal_event cal_solve_job_step(struct cal_session *s, const struct compass_model *model)
+{
+    if (s->state != CAL_SESSION_SOLVING) {
+        return CAL_EVENT_NONE;
+    }
+    s->job.stage = step(s, model);
+    if (s->job.stage != STAGE_DONE) {
+        return CAL_EVENT_NONE;
+    }
+    s->job.stage = STAGE_NONE;
+    s->state = CAL_SESSION_SOLVED;
+    return CAL_EVENT_SOLVED;
+}
