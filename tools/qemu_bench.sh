@@ -12,5 +12,11 @@ for a in "$@"; do
     case "$a" in *[!A-Za-z0-9._/:+-]*) echo "qemu_bench.sh: use plain paths ($a)" >&2; exit 64;; esac
     cfg+=",arg=$a"
 done
+# The per-poll trace lines ("T ...", for tests/qemu/cadence_test.py) only with
+# QEMU_BENCH_TRACE=1.
+if [ "${QEMU_BENCH_TRACE:-0}" = 1 ]; then
+    exec qemu-system-arm -M mps2-an386 -icount shift=0 -nographic -monitor none -serial none \
+        -semihosting-config "$cfg" -kernel "$elf" </dev/null
+fi
 exec qemu-system-arm -M mps2-an386 -icount shift=0 -nographic -monitor none -serial none \
-    -semihosting-config "$cfg" -kernel "$elf" </dev/null
+    -semihosting-config "$cfg" -kernel "$elf" </dev/null 2> >(grep -v '^T ' >&2)

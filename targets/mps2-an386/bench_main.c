@@ -38,6 +38,15 @@ int __wrap_adxl355_emu_xfer(void *emu, const uint8_t *tx, uint8_t *rx, size_t le
 void __real_emu_board_feed(struct emu_board *eb, const struct hal_sample *s);
 void __wrap_emu_board_feed(struct emu_board *eb, const struct hal_sample *s);
 static uint64_t s_emu_ticks;
+/* Solve job steps (cal_solve_job_step wrapped): per stage, and the trace of every poll for
+ * the cadence model (tests/qemu/cadence_test.py). */
+#include "firmware/cal_solve_job.h"
+enum cal_event __real_cal_solve_job_step(struct cal_session *s, const struct compass_model *model);
+enum cal_event __wrap_cal_solve_job_step(struct cal_session *s, const struct compass_model *model);
+#define BENCH_STAGES 16
+static uint64_t s_step_ticks_max[BENCH_STAGES], s_step_ticks_sum[BENCH_STAGES];
+static uint32_t s_step_n[BENCH_STAGES];
+static uint64_t s_poll_step_ticks;
 
 static char s_cmdline[CMDLINE_BYTES];
 static struct sim_io_semihost s_host;
@@ -121,6 +130,22 @@ static uint32_t ticks_since(uint32_t start)
     return (start - systick_now()) & SYST_MASK; /* SysTick counts down */
 }
 
+enum cal_event __wrap_cal_solve_job_step(struct cal_session *s, const struct compass_model *model)
+{
+    int stage = s->job.stage;
+    uint32_t t0 = systick_now();
+    enum cal_event ev = __real_cal_solve_job_step(s, model);
+    uint32_t ticks = ticks_since(t0);
+    if (s->state == CAL_SESSION_SOLVING || ev == CAL_EVENT_SOLVED) {
+        int k = (stage >= 0 && stage < BENCH_STAGES) ? stage : BENCH_STAGES - 1;
+        s_step_n[k]++;
+        s_step_ticks_sum[k] += ticks;
+        s_step_ticks_max[k] = ticks > s_step_ticks_max[k] ? ticks : s_step_ticks_max[k];
+        s_poll_step_ticks += ticks;
+    }
+    return ev;
+}
+
 static void add(struct stat *st, uint64_t ticks)
 {
     st->n++;
@@ -129,17 +154,43 @@ static void add(struct stat *st, uint64_t ticks)
     st->min = ticks < st->min ? ticks : st->min;
 }
 
+static void put_u64(struct text_buf *t, uint64_t v);
+static uint64_t s_insn_per_tick_x1000;
+/* One line per poll: "T <sim clock µs> <samples taken> <output epoch 0/1> <instructions>
+ * <of which solve step> <emulator instructions>". */
+static void trace_poll(uint64_t now_us, uint32_t took, uint32_t ticks, uint64_t step_ticks)
+{
+    char line[120];
+    struct text_buf t;
+    text_init(&t, line, sizeof line);
+    text_puts(&t, "T ");
+    put_u64(&t, now_us);
+    text_putc(&t, ' ');
+    put_u64(&t, took);
+    text_puts(&t, s_saw_sentence ? " 1 " : " 0 ");
+    put_u64(&t, (uint64_t)ticks * s_insn_per_tick_x1000 / 1000u);
+    text_putc(&t, ' ');
+    put_u64(&t, step_ticks * s_insn_per_tick_x1000 / 1000u);
+    text_putc(&t, ' ');
+    put_u64(&t, s_emu_ticks * s_insn_per_tick_x1000 / 1000u);
+    text_putc(&t, '\n');
+    sim_io_semihost_stderr(&s_host, line);
+}
+
 void __wrap_app_poll(struct app *app)
 {
     uint32_t samples = app->counters.samples;
     s_out_bytes = 0;
     s_saw_result = s_saw_decl_auto = s_saw_sentence = 0;
     s_emu_ticks = 0;
+    s_poll_step_ticks = 0;
+    uint64_t now_us = app->hal->now_us(app->hal->ctx);
     uint32_t t0 = systick_now();
     __real_app_poll(app);
     uint32_t ticks = ticks_since(t0);
     s_total_ticks += ticks;
     uint32_t took = app->counters.samples - samples;
+    trace_poll(now_us, took, ticks, s_poll_step_ticks);
     if (s_saw_result) {
         add(&s_stat[ST_CAL_END], ticks);
     } else if (s_saw_decl_auto) {
@@ -199,6 +250,23 @@ static void report(uint64_t insn_per_tick_x1000)
         text_puts(&t, "\n");
         sim_io_semihost_stderr(&s_host, line);
     }
+    for (int k = 0; k < BENCH_STAGES; k++) {
+        if (!s_step_n[k]) {
+            continue;
+        }
+        struct text_buf t;
+        text_init(&t, line, sizeof line);
+        text_puts(&t, "bench: solve job stage ");
+        put_u64(&t, (uint64_t)k);
+        text_puts(&t, ": steps ");
+        put_u64(&t, s_step_n[k]);
+        text_puts(&t, ", instructions total ");
+        put_u64(&t, s_step_ticks_sum[k] * insn_per_tick_x1000 / 1000u);
+        text_puts(&t, " max step ");
+        put_u64(&t, s_step_ticks_max[k] * insn_per_tick_x1000 / 1000u);
+        text_puts(&t, "\n");
+        sim_io_semihost_stderr(&s_host, line);
+    }
     struct text_buf t;
     text_init(&t, line, sizeof line);
     text_puts(&t, "bench: all app_poll calls: instructions ");
@@ -220,6 +288,7 @@ int main(void)
     const uint32_t loops = 2000000u;
     uint32_t cal = calibrate_ticks(loops);
     uint64_t insn_per_tick_x1000 = cal ? (uint64_t)2u * loops * 1000u / cal : 0u;
+    s_insn_per_tick_x1000 = insn_per_tick_x1000;
 
     char *argv[QEMU_ARGS_MAX];
     int argc = -1;
