@@ -12,7 +12,11 @@
  */
 ENTRY(Reset_Handler)
 
-_stack_size = 0x2000;   /* 8 KiB; tools/stack_report.py gives the worst call path */
+/* 6.5 KiB: the measured worst case with every handler nested is 5 352 B
+ * (tools/stack_report.py, which fails the build above this reserve), 1.3 KiB margin. */
+_stack_size = 0x1A00;
+/* RAM budget (issue 15): stack, .data and .bss within 16 KiB of the chip's 64 KiB. */
+_ram_budget = 16K;
 /* The image budget: code and constants (vectors, text, rodata, unwind tables and the .data
  * initialisers), so growth is caught at link time (tools/memory_report.py prints the
  * figures). It was 64 KiB for the core alone; the factory solve (~13 KiB), the NMEA 2000
@@ -91,4 +95,5 @@ ASSERT(ADDR(.isr_vector) == ORIGIN(FLASH), "vector table must be at the start of
 ASSERT(__data_load + (__data_end - __data_start) <= ORIGIN(PARAM),
        "image overlaps the parameter flash area")
 ASSERT(__data_load + (__data_end - __data_start) - ORIGIN(FLASH) <= _image_budget,
-       "image exceeds its 72 KiB budget of code and constants")
+       "image exceeds its budget of code and constants (_image_budget)")
+ASSERT(__bss_end - ORIGIN(RAM) <= _ram_budget, "stack + .data + .bss exceed the 16 KiB RAM budget")

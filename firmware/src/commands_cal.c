@@ -117,6 +117,11 @@ static void cal_start(struct app *app, struct args *a)
         reply_error(app, ERR_STATE, "SESSION_ACTIVE: END or ABORT first");
         return;
     }
+    if (app_factory_session_open(app)) {
+        /* The two sessions share their RAM (app_state.h). */
+        reply_error(app, ERR_STATE, "FACTORY_SESSION_OPEN: FACTORY,SAVE or FACTORY,ABORT first");
+        return;
+    }
     for (unsigned i = 0; i < sizeof mode_names / sizeof mode_names[0]; i++) {
         if (arg_is(a, 0, mode_names[i].name)) {
             /* With SET,DECL,AUTO the WMM field is the expected field of the checks. */
@@ -218,7 +223,7 @@ static void cal_save(struct app *app, struct args *a)
 
 static void cal_abort(struct app *app, struct args *a)
 {
-    if (app->cal.state == CAL_SESSION_IDLE) {
+    if (!app_cal_session_open(app)) {
         reply_error(app, ERR_STATE, "NO_SESSION");
         return;
     }

@@ -50,6 +50,11 @@ static void session_start(struct app *app, struct args *a)
         reply_error(app, ERR_STATE, "SESSION_ACTIVE: END or ABORT first");
         return;
     }
+    if (app_cal_session_open(app)) {
+        /* The two sessions share their RAM (app_state.h). */
+        reply_error(app, ERR_STATE, "CAL_SESSION_OPEN: CAL,SAVE or CAL,ABORT first");
+        return;
+    }
     factory_session_start(&app->factory_cal, sensor_names[which].sensors, field);
     ack_echo(app, a);
 }
@@ -272,7 +277,9 @@ void factory_session_command(struct app *app, struct args *a)
     } else if (arg_is(a, 0, "END") && argc_left(a) == 1) {
         session_end(app);
     } else if (arg_is(a, 0, "ABORT") && argc_left(a) == 1) {
-        factory_session_abort(&app->factory_cal);
+        if (app_factory_session_open(app)) {
+            factory_session_abort(&app->factory_cal);   /* an on-site session is not touched */
+        }
         ack_echo(app, a);
     } else {
         reply_error(app, ERR_BAD_ARG, "UNKNOWN_FACTORY_COMMAND");
@@ -282,7 +289,7 @@ void factory_session_command(struct app *app, struct args *a)
 int factory_session_save(struct app *app, struct args *a)
 {
     struct factory_session *s = &app->factory_cal;
-    if (s->state == FACTORY_SESSION_IDLE) {
+    if (!app_factory_session_open(app)) {
         return 0;
     }
     if (s->state == FACTORY_SESSION_COLLECTING) {

@@ -4,6 +4,7 @@
  *   $PMCL,STATUS,ERRORS,<sensor read errors>,<sensor lost>,<serial>,<CAN>,<flash>
  *   $PMCL,STATUS,RESET,<POWER_ON|WATCHDOG|BROWNOUT|SOFTWARE|PIN|UNKNOWN>,UPTIME,<s>
  * SET,TILT,<warn deg>,<alarm deg>,<acc g> and GET,TILT: the pitch/roll status limits. */
+#include "firmware/time_div.h"
 #include "firmware/command_args.h"
 #include "firmware/reply.h"
 
@@ -38,7 +39,7 @@ void commands_status(struct app *app, struct args *a)
     reply_field(&r, "RESET");
     reply_field(&r, causes[app->reset_cause < 6u ? app->reset_cause : 0u]);
     reply_field(&r, "UPTIME");
-    reply_field_uint(&r, (uint32_t)(app->hal->now_us(app->hal->ctx) / 1000000u));
+    reply_field_uint(&r, time_us_to_s(app->hal->now_us(app->hal->ctx)));
     reply_send(app, &r);
 }
 

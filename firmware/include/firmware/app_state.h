@@ -8,6 +8,7 @@
 #ifndef FIRMWARE_APP_STATE_H
 #define FIRMWARE_APP_STATE_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "calib/attitude_estimator.h"
@@ -70,11 +71,33 @@ struct app {
 
     uint8_t factory_unlocked;        /* ICD §8: cleared on every boot */
     struct unlock_backoff unlock_backoff; /* wrong UNLOCK codes (RAM: cleared on boot) */
-    struct cal_session cal;          /* on-site calibration session (ICD §5 CAL) */
-    struct factory_session factory_cal; /* factory calibration session (ICD §8 START..END) */
+    /* The on-site (ICD §5 CAL) and the factory (ICD §8 FACTORY,START..END) sessions never
+     * run together: one RAM area. The state word both start with says which one is open
+     * (the two enums' values are apart; 0 is IDLE for both); each START is refused while
+     * the other session is open (app_cal_session_open / app_factory_session_open). */
+    union {
+        struct cal_session cal;
+        struct factory_session factory_cal;
+    };
     struct app_counters counters;
     struct app_can can;              /* NMEA 2000 node (app_can.c) */
 };
+
+_Static_assert(offsetof(struct cal_session, state) == 0 && offsetof(struct factory_session, state) == 0 &&
+                   sizeof(enum cal_session_state) == sizeof(enum factory_session_state),
+               "the session union needs both states at its start");
+
+/* The shared session area holds an on-site session (collecting, solving or holding its
+ * result) / a factory session. */
+static inline int app_cal_session_open(const struct app *app)
+{
+    return app->cal.state == CAL_SESSION_COLLECTING || app->cal.state == CAL_SESSION_SOLVED ||
+           app->cal.state == CAL_SESSION_SOLVING;
+}
+static inline int app_factory_session_open(const struct app *app)
+{
+    return app->factory_cal.state == FACTORY_SESSION_COLLECTING || app->factory_cal.state == FACTORY_SESSION_SOLVED;
+}
 
 /* A calibration solve job runs (cal_solve_job.h): the command readers hold their input. */
 static inline int app_solve_busy(const struct app *app)

@@ -95,7 +95,7 @@ struct cal_solve_job {
 };
 
 struct cal_session {
-    enum cal_session_state state;
+    enum cal_session_state state;   /* first: shares its word with factory_session.state */
     enum onsite_mode mode;
     float expected_field_ut;     /* 0: unknown */
     float expected_dip_deg;      /* valid when expected_field_ut > 0 */

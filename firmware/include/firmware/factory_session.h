@@ -14,10 +14,12 @@
 
 #include "calib/factory_solve.h"
 
+/* Values apart from enum cal_session_state's (IDLE is 0 in both): the two sessions share
+ * one RAM area in struct app, and the state word at its start tells whose it is. */
 enum factory_session_state {
     FACTORY_SESSION_IDLE = 0,
-    FACTORY_SESSION_COLLECTING,  /* START given: taking positions */
-    FACTORY_SESSION_SOLVED,      /* END given: result held (OK or FAIL) until SAVE/ABORT/START */
+    FACTORY_SESSION_COLLECTING = 0x10,  /* START given: taking positions */
+    FACTORY_SESSION_SOLVED = 0x11,      /* END given: result held (OK or FAIL) until SAVE/ABORT/START */
 };
 
 enum factory_sensors { FACTORY_SENSORS_ACC = 1, FACTORY_SENSORS_MAG = 2, FACTORY_SENSORS_BOTH = 3 };
@@ -49,7 +51,7 @@ enum factory_event {
 };
 
 struct factory_session {
-    enum factory_session_state state;
+    enum factory_session_state state;   /* first: shares its word with cal_session.state */
     enum factory_sensors sensors;
     float field_ut;                 /* 0: unknown */
     int n;
