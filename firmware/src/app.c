@@ -77,7 +77,9 @@ void app_poll(struct app *app)
         got = 1;
         app_can_session_route(app, 1); /* session events to whoever started it */
         commands_report_cal_event(app, app_take_sample(app, &s));
-        factory_report_event(app, factory_session_take_event(&app->factory_cal));
+        if (app_factory_session_open(app)) {   /* the area may hold an on-site session */
+            factory_report_event(app, factory_session_take_event(&app->factory_cal));
+        }
         app_can_session_route(app, 0);
         app_output_if_due(app, s.t_us);
     }
