@@ -183,8 +183,7 @@ enum cal_reason cal_space_stage_rotation(struct cal_space_work *w)
     const struct cal_space_options *opt = w->opt;
     struct cal_result *out = w->out;
     struct cal_quality *q = &out->quality;
-    const struct ellipsoid_solution *solp = &w->sol;
-#define sol (*solp)
+    const struct ellipsoid_solution sol = w->sol;
     mat3f_t rot = mat3f_identity();
     float sin_dip = NAN;
     const int separate = (opt->rotation_mag_ut != NULL && opt->rotation_acc_g != NULL);
@@ -239,7 +238,6 @@ enum cal_reason cal_space_stage_rotation(struct cal_space_work *w)
         sin_dip = s / (float)n;
         q->dip_deg = asinf(fminf(fmaxf(sin_dip, -1.0f), 1.0f)) * DEG_PER_RAD;
     }
-#undef sol
     w->rot = rot;
     w->sin_dip = sin_dip;
     w->rotation_done = rotation_done;
@@ -276,8 +274,7 @@ enum cal_reason cal_space_stage_finish(struct cal_space_work *w)
     const struct cal_space_options *opt = w->opt;
     struct cal_result *out = w->out;
     struct cal_quality *q = &out->quality;
-    const struct ellipsoid_solution *solp = &w->sol;
-#define sol (*solp)
+    const struct ellipsoid_solution sol = w->sol;
     const int use_sphere = w->use_sphere, rotation_done = w->rotation_done, n = w->n;
     const float sin_dip = w->sin_dip, rot_se_deg = w->rot_se_deg, noise_ut = w->noise_ut;
     const mat3f_t rot = w->rot;
@@ -309,7 +306,6 @@ enum cal_reason cal_space_stage_finish(struct cal_space_work *w)
     out->rotation = rot;
     mat3f_t a = mat3f_mul(&rot, &sol.w);
     onsite_params_from_hard_soft(&out->params, &a, sol.hard_iron_ut);
-#undef sol
     if (!onsite_params_valid(&out->params)) {
         return fail(out, CAL_FAIL_NUMERICAL);
     }
