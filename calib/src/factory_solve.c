@@ -194,9 +194,16 @@ static void heading_check(const struct factory_position *pos, int n, const vec3f
     out->heading_ref_rms_deg = sqrtf(ss / (float)k);
 }
 
-void factory_solve(const struct factory_position *pos, int n, const struct factory_solve_options *opt,
-                   struct factory_solve_work *work, struct factory_solve_result *out)
+enum factory_reason factory_solve_stage_begin(struct factory_solve_job *j, const struct factory_position *pos, int n,
+                                              const struct factory_solve_options *opt,
+                                              struct factory_solve_work *work, struct factory_solve_result *out)
 {
+    j->pos = pos;
+    j->n = n;
+    j->opt = opt;
+    j->work = work;
+    j->out = out;
+    j->fitting = 0;
     memset(out, 0, sizeof *out);
     out->positions = n;
     out->ref_tilt_rms_deg = NAN;
@@ -208,7 +215,7 @@ void factory_solve(const struct factory_position *pos, int n, const struct facto
     out->ext = opt->current_ext;
     out->reason = check_inputs(pos, n, opt, work->a, out);
     if (out->reason != FACTORY_OK) {
-        return;
+        return out->reason;
     }
     const int have_temp = out->temp_max_c >= out->temp_min_c;
     int all_temp = have_temp;
@@ -229,32 +236,84 @@ void factory_solve(const struct factory_position *pos, int n, const struct facto
     out->ext.ref_temp_c = t_ref;
 
     float *dt = work->dt_c;
-    vec3f_t *v = work->a, *acc_s = work->acc_s, *mag_s = work->mag_s;
     for (int i = 0; i < n; i++) {
         dt[i] = all_temp ? pos[i].temp_c - t_ref : 0.0f;
     }
+    j->all_temp = all_temp;
+    j->drift_offset = drift_offset;
+    j->drift_gain = drift_gain;
+    j->t_ref = t_ref;
+    return FACTORY_OK;
+}
 
-    /* Accelerometer: eq. 5, |g| = 1. */
-    if (opt->solve_acc) {
-        struct factory_sensor_fit f;
+/* Accelerometer: eq. 5, |g| = 1. Magnetometer: eq. 4 in a uniform field. The algebraic
+ * start of the sensor's fit (nothing when that sensor is not solved). */
+enum factory_reason factory_solve_stage_sensor_start(struct factory_solve_job *j, int mag)
+{
+    const struct factory_position *pos = j->pos;
+    const int n = j->n;
+    struct factory_solve_result *out = j->out;
+    vec3f_t *v = j->work->a;
+    j->fitting = 0;
+    if (!mag) {
+        if (!j->opt->solve_acc) {
+            return FACTORY_OK;
+        }
         for (int i = 0; i < n; i++) {
             v[i] = pos[i].acc_raw_g;
         }
-        out->reason = factory_fit_sensor(v, dt, n, 1.0f, 1.0f, drift_offset, drift_gain, work, &f);
+        out->reason = factory_fit_sensor_begin(&j->fit, v, j->work->dt_c, n, 1.0f, 1.0f, j->drift_offset,
+                                               j->drift_gain, j->work);
+    } else {
+        if (!j->opt->solve_mag) {
+            return FACTORY_OK;
+        }
+        float mean_len = 0.0f;
+        for (int i = 0; i < n; i++) {
+            v[i] = pos[i].mag_raw_ut;
+            mean_len += vec3f_norm(v[i]) / (float)n;
+        }
+        const float m_known = j->opt->field_ut > 0.0f ? j->opt->field_ut : 0.0f;
+        out->reason = factory_fit_sensor_begin(&j->fit, v, j->work->dt_c, n, m_known,
+                                               m_known > 0.0f ? m_known : mean_len, j->drift_offset, j->drift_gain,
+                                               j->work);
+    }
+    j->fitting = (out->reason == FACTORY_OK);
+    return out->reason;
+}
+
+int factory_solve_stage_sensor_iterate(struct factory_solve_job *j)
+{
+    return j->fitting && factory_fit_sensor_iterate(&j->fit);
+}
+
+enum factory_reason factory_solve_stage_acc_finish(struct factory_solve_job *j)
+{
+    const struct factory_position *pos = j->pos;
+    const int n = j->n;
+    const struct factory_solve_options *opt = j->opt;
+    struct factory_solve_work *work = j->work;
+    struct factory_solve_result *out = j->out;
+    const float *dt = work->dt_c;
+    vec3f_t *acc_s = work->acc_s;
+    if (j->fitting) {
+        struct factory_sensor_fit f;
+        j->fitting = 0;
+        out->reason = factory_fit_sensor_finish(&j->fit, &f);
         if (out->reason != FACTORY_OK) {
-            return;
+            return out->reason;
         }
         out->acc.rms = f.rms;
         out->acc.iterations = f.iterations;
-        out->acc.drift_offset = drift_offset;
-        out->acc.drift_gain = drift_gain;
+        out->acc.drift_offset = j->drift_offset;
+        out->acc.drift_gain = j->drift_gain;
         if (f.rms > FACTORY_ACC_MAX_RMS_G) {
             out->reason = FACTORY_FAIL_GRAVITY_RESIDUAL;
-            return;
+            return out->reason;
         }
         if (to_axis_params(&f, &out->params.acc, &out->ext.acc) != 0) {
             out->reason = FACTORY_FAIL_NUMERICAL;
-            return;
+            return out->reason;
         }
     }
     for (int i = 0; i < n; i++) {
@@ -271,7 +330,7 @@ void factory_solve(const struct factory_position *pos, int n, const struct facto
         }
         if (factory_absolute_orientation(a, g, n, &rab) != 0) {
             out->reason = FACTORY_FAIL_POOR_COVERAGE;
-            return;
+            return out->reason;
         }
         float ss = 0.0f;
         for (int i = 0; i < n; i++) {
@@ -283,44 +342,51 @@ void factory_solve(const struct factory_position *pos, int n, const struct facto
         out->acc_align_observed = 1;
         if (out->ref_tilt_rms_deg > FACTORY_MAX_REF_RMS_DEG) {
             out->reason = FACTORY_FAIL_REFERENCE_MISMATCH;
-            return;
+            return out->reason;
         }
         out->ext.acc_align_rad = factory_rotation_zyx_angles(&rab);
     }
+    j->rab = rab;
+    return FACTORY_OK;
+}
 
-    /* Magnetometer: eq. 4 in a uniform field, then the dip invariant for mag → accel. */
+/* The magnetometer's results, then the dip invariant for mag → accel. */
+enum factory_reason factory_solve_stage_mag_finish(struct factory_solve_job *j)
+{
+    const struct factory_position *pos = j->pos;
+    const int n = j->n;
+    const struct factory_solve_options *opt = j->opt;
+    struct factory_solve_work *work = j->work;
+    struct factory_solve_result *out = j->out;
+    const float *dt = work->dt_c;
+    vec3f_t *acc_s = work->acc_s, *mag_s = work->mag_s;
     mat3f_t rma = out->params.mag_to_acc;
     if (opt->solve_mag) {
         struct factory_sensor_fit f;
-        float mean_len = 0.0f;
-        for (int i = 0; i < n; i++) {
-            v[i] = pos[i].mag_raw_ut;
-            mean_len += vec3f_norm(v[i]) / (float)n;
-        }
         const float m_known = opt->field_ut > 0.0f ? opt->field_ut : 0.0f;
-        out->reason = factory_fit_sensor(v, dt, n, m_known, m_known > 0.0f ? m_known : mean_len, drift_offset,
-                                         drift_gain, work, &f);
+        j->fitting = 0;
+        out->reason = factory_fit_sensor_finish(&j->fit, &f);
         if (out->reason != FACTORY_OK) {
-            return;
+            return out->reason;
         }
         out->mag.rms = f.rms;
         out->mag.iterations = f.iterations;
-        out->mag.drift_offset = drift_offset;
-        out->mag.drift_gain = drift_gain;
+        out->mag.drift_offset = j->drift_offset;
+        out->mag.drift_gain = j->drift_gain;
         out->field_ut = f.m;
         out->field_known = m_known > 0.0f;
         if (!(f.natural_m > 10.0f && f.natural_m < 100.0f) ||
             (m_known > 0.0f && fabsf(f.natural_m - m_known) > FACTORY_MAX_FIELD_DEV_FRAC * m_known)) {
             out->reason = FACTORY_FAIL_FIELD_IMPLAUSIBLE;
-            return;
+            return out->reason;
         }
         if (f.rms > FACTORY_MAG_MAX_RMS_FRAC * f.m) {
             out->reason = FACTORY_FAIL_FIELD_NOT_UNIFORM;
-            return;
+            return out->reason;
         }
         if (to_axis_params(&f, &out->params.mag, &out->ext.mag) != 0) {
             out->reason = FACTORY_FAIL_NUMERICAL;
-            return;
+            return out->reason;
         }
         for (int i = 0; i < n; i++) {
             mag_s[i] = factory_apply_axis_at(&out->params.mag, &out->ext.mag, dt[i], pos[i].mag_raw_ut);
@@ -329,14 +395,14 @@ void factory_solve(const struct factory_position *pos, int n, const struct facto
         enum cal_reason cr = cal_rotation_solve(NULL, vec3f(0, 0, 0), mag_s, acc_s, n, 10, &rot);
         if (cr != CAL_OK) {
             out->reason = (cr == CAL_FAIL_NUMERICAL) ? FACTORY_FAIL_PARAMS_IMPLAUSIBLE : FACTORY_FAIL_NUMERICAL;
-            return;
+            return out->reason;
         }
         out->dip_deg = rot.dip_deg;
         out->dip_rms_deg = rot.residual_rms / cosf(rot.dip_deg / RAD_TO_DEG) * RAD_TO_DEG;
         out->mag_align_axes = rot.observed_axes;
         if (!(out->dip_rms_deg <= FACTORY_MAX_DIP_RMS_DEG)) {
             out->reason = FACTORY_FAIL_FIELD_NOT_UNIFORM;
-            return;
+            return out->reason;
         }
         rma = rot.r;
         out->params.mag_to_acc = rma;
@@ -345,17 +411,47 @@ void factory_solve(const struct factory_position *pos, int n, const struct facto
             mag_s[i] = factory_apply_axis_at(&out->params.mag, &out->ext.mag, dt[i], pos[i].mag_raw_ut);
         }
     }
+    j->rma = rma;
+    return FACTORY_OK;
+}
 
+void factory_solve_stage_end(struct factory_solve_job *j)
+{
+    const struct factory_position *pos = j->pos;
+    const int n = j->n;
+    struct factory_solve_work *work = j->work;
+    struct factory_solve_result *out = j->out;
+    const vec3f_t *acc_s = work->acc_s, *mag_s = work->mag_s;
     if (pos[0].has_ref) {
         vec3f_t *acc_b = work->a, *mag_b = work->b;
-        mat3f_t rmb = mat3f_mul(&rab, &rma);
+        mat3f_t rmb = mat3f_mul(&j->rab, &j->rma);
         for (int i = 0; i < n; i++) {
-            acc_b[i] = mat3f_mul_vec(&rab, acc_s[i]);
+            acc_b[i] = mat3f_mul_vec(&j->rab, acc_s[i]);
             mag_b[i] = mat3f_mul_vec(&rmb, mag_s[i]);
         }
         heading_check(pos, n, acc_b, mag_b, work->tau, out);
     }
     if (!factory_params_valid(&out->params) || !factory_extension_valid(&out->ext)) {
         out->reason = FACTORY_FAIL_PARAMS_IMPLAUSIBLE;
+    }
+}
+
+void factory_solve(const struct factory_position *pos, int n, const struct factory_solve_options *opt,
+                   struct factory_solve_work *work, struct factory_solve_result *out)
+{
+    struct factory_solve_job j;
+    if (factory_solve_stage_begin(&j, pos, n, opt, work, out) != FACTORY_OK ||
+        factory_solve_stage_sensor_start(&j, 0) != FACTORY_OK) {
+        return;
+    }
+    while (factory_solve_stage_sensor_iterate(&j)) {
+    }
+    if (factory_solve_stage_acc_finish(&j) != FACTORY_OK || factory_solve_stage_sensor_start(&j, 1) != FACTORY_OK) {
+        return;
+    }
+    while (factory_solve_stage_sensor_iterate(&j)) {
+    }
+    if (factory_solve_stage_mag_finish(&j) == FACTORY_OK) {
+        factory_solve_stage_end(&j);
     }
 }

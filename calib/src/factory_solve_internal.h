@@ -27,6 +27,15 @@ enum factory_reason factory_fit_sensor(const vec3f_t *v, const float *dt_c, int 
                                        float scale_guess, int fit_offset_drift, int fit_gain_drift,
                                        struct factory_solve_work *work, struct factory_sensor_fit *out);
 
+/* The same fit, resumable: begin (the algebraic start), iterate (one LM iteration per call,
+ * 1 while more are due), finish (determinacy check and results). factory_fit_sensor() is
+ * that sequence. */
+enum factory_reason factory_fit_sensor_begin(struct factory_fit_state *st, const vec3f_t *v, const float *dt_c, int n,
+                                             float m_known, float scale_guess, int fit_offset_drift,
+                                             int fit_gain_drift, struct factory_solve_work *work);
+int factory_fit_sensor_iterate(struct factory_fit_state *st);
+enum factory_reason factory_fit_sensor_finish(const struct factory_fit_state *st, struct factory_sensor_fit *out);
+
 /* The corrected reading of a fit (reading units, sensor's triangular frame). */
 vec3f_t factory_fit_apply(const struct factory_sensor_fit *f, vec3f_t v, float dt_c);
 

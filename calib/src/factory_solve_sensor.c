@@ -53,11 +53,7 @@ int factory_decompose_lower(const mat3f_t *l, vec3f_t *gain, vec3f_t *nonorth_ra
     return 0;
 }
 
-struct fit_problem {
-    const vec3f_t *u;     /* readings / M */
-    const float *tau;     /* dT / FACTORY_TEMP_SCALE_C */
-    int n, np, drift_offset, drift_gain;
-};
+#define fit_problem factory_fit_problem   /* factory_solve.h */
 
 static mat3f_t l_of(const float *x)
 {
@@ -192,61 +188,67 @@ static enum factory_reason from_cal_reason(enum cal_reason r)
     }
 }
 
-/* noinline (here and below): the LM's and the ellipsoid start's frames are then never on the
- * stack together (stack budget, docs/benchmarks.md). */
-__attribute__((noinline)) static enum factory_reason levenberg_marquardt(const struct fit_problem *p, float *x,
-                                                                         int *iterations)
+/* One Levenberg-Marquardt iteration (the resumable form: factory_fit_sensor_iterate).
+ * noinline (here and below): the LM's and the ellipsoid start's frames are then never on the
+ * stack together (stack budget, docs/benchmarks.md). Returns 1 while more iterations are due. */
+__attribute__((noinline)) static int lm_iteration(struct factory_fit_state *st)
 {
+    const struct fit_problem *p = &st->p;
+    float *x = st->x;
     const int np = p->np;
     /* One matrix only (stack): the normal equations are rebuilt for each damping try. */
     float a[NP_MAX * NP_MAX], jtr[NP_MAX], diag[NP_MAX], step[NP_MAX];
     float trial[NP_MAX] = {0}; /* the parameters past np are never read, but defined */
-    float cost = cost_of(p, x);
-    if (!isfinite(cost)) {
-        return FACTORY_FAIL_NUMERICAL;
-    }
-    float lambda = 1e-3f;
-    int it = 0;
-    for (; it < FACTORY_LM_MAX_ITER; it++) {
-        int accepted = 0;
-        float step_norm = 0.0f;
-        for (int tries = 0; tries < 8 && !accepted; tries++) {
-            normal_equations(p, x, a, jtr);
-            for (int k = 0; k < np; k++) {
-                diag[k] = a[k * np + k];
-                a[k * np + k] += lambda * diag[k] + 1e-12f;
-                step[k] = -jtr[k];
-            }
-            if (linalg_cholesky_solve(a, step, np) != 0) {
-                lambda *= 10.0f;
-                continue;
-            }
-            step_norm = 0.0f;
-            for (int k = 0; k < np; k++) {
-                trial[k] = x[k] + step[k];
-                step_norm += step[k] * step[k];
-            }
-            float c = cost_of(p, trial);
-            if (isfinite(c) && c <= cost) {
-                memcpy(x, trial, sizeof(float) * (size_t)np);
-                float gain = cost - c;
-                cost = c;
-                accepted = 1;
-                lambda = fmaxf(lambda * 0.3f, 1e-7f);
-                if (gain <= 1e-7f * cost + 1e-14f) {
-                    step_norm = 0.0f; /* converged: no measurable improvement */
-                }
-            } else {
-                lambda *= 4.0f;
-            }
+    int accepted = 0;
+    float step_norm = 0.0f;
+    for (int tries = 0; tries < 8 && !accepted; tries++) {
+        normal_equations(p, x, a, jtr);
+        for (int k = 0; k < np; k++) {
+            diag[k] = a[k * np + k];
+            a[k * np + k] += st->lambda * diag[k] + 1e-12f;
+            step[k] = -jtr[k];
         }
-        if (!accepted || step_norm < 1e-14f) {
-            break;
+        if (linalg_cholesky_solve(a, step, np) != 0) {
+            st->lambda *= 10.0f;
+            continue;
+        }
+        step_norm = 0.0f;
+        for (int k = 0; k < np; k++) {
+            trial[k] = x[k] + step[k];
+            step_norm += step[k] * step[k];
+        }
+        float c = cost_of(p, trial);
+        if (isfinite(c) && c <= st->cost) {
+            memcpy(x, trial, sizeof(float) * (size_t)np);
+            float gain = st->cost - c;
+            st->cost = c;
+            accepted = 1;
+            st->lambda = fmaxf(st->lambda * 0.3f, 1e-7f);
+            if (gain <= 1e-7f * st->cost + 1e-14f) {
+                step_norm = 0.0f; /* converged: no measurable improvement */
+            }
+        } else {
+            st->lambda *= 4.0f;
         }
     }
-    *iterations = it + 1;
-    normal_equations(p, x, a, jtr);
-    if (min_pivot(a, np) < MIN_PIVOT) {
+    if (!accepted || step_norm < 1e-14f) {
+        st->stopped = 1;
+        return 0;
+    }
+    st->it++;
+    if (st->it >= FACTORY_LM_MAX_ITER) {
+        st->stopped = 1;
+        return 0;
+    }
+    return 1;
+}
+
+/* The LM's end: iterations, and whether every parameter is determined. */
+__attribute__((noinline)) static enum factory_reason lm_check(const struct factory_fit_state *st)
+{
+    float a[NP_MAX * NP_MAX], jtr[NP_MAX];
+    normal_equations(&st->p, st->x, a, jtr);
+    if (min_pivot(a, st->p.np) < MIN_PIVOT) {
         return FACTORY_FAIL_POOR_COVERAGE;
     }
     return FACTORY_OK;
@@ -288,10 +290,11 @@ __attribute__((noinline)) static enum factory_reason algebraic_start(const vec3f
     return FACTORY_OK;
 }
 
-enum factory_reason factory_fit_sensor(const vec3f_t *v, const float *dt_c, int n, float m_known,
-                                       float scale_guess, int fit_offset_drift, int fit_gain_drift,
-                                       struct factory_solve_work *work, struct factory_sensor_fit *out)
+enum factory_reason factory_fit_sensor_begin(struct factory_fit_state *st, const vec3f_t *v, const float *dt_c, int n,
+                                             float m_known, float scale_guess, int fit_offset_drift,
+                                             int fit_gain_drift, struct factory_solve_work *work)
 {
+    st->stopped = 1;
     if (n < FACTORY_MIN_POSITIONS || n > FACTORY_MAX_POSITIONS) {
         return n < FACTORY_MIN_POSITIONS ? FACTORY_FAIL_TOO_FEW_POSITIONS : FACTORY_FAIL_INVALID_INPUT;
     }
@@ -313,12 +316,36 @@ enum factory_reason factory_fit_sensor(const vec3f_t *v, const float *dt_c, int 
                             fit_offset_drift != 0, fit_gain_drift != 0};
     float x[NP_MAX] = {l.m[0][0], l.m[1][0], l.m[1][1], l.m[2][0], l.m[2][1], l.m[2][2],
                        h0.x * inv_m, h0.y * inv_m, h0.z * inv_m};
-    int iterations = 0;
-    enum factory_reason fr = levenberg_marquardt(&p, x, &iterations);
+    st->p = p;
+    memcpy(st->x, x, sizeof x);
+    st->m = m;
+    st->natural_m = natural_m;
+    st->cost = cost_of(&st->p, st->x);
+    if (!isfinite(st->cost)) {
+        return FACTORY_FAIL_NUMERICAL;
+    }
+    st->lambda = 1e-3f;
+    st->it = 0;
+    st->stopped = 0;
+    return FACTORY_OK;
+}
+
+int factory_fit_sensor_iterate(struct factory_fit_state *st)
+{
+    return st->stopped ? 0 : lm_iteration(st);
+}
+
+enum factory_reason factory_fit_sensor_finish(const struct factory_fit_state *st, struct factory_sensor_fit *out)
+{
+    const struct fit_problem *pp = &st->p;
+    const float *x = st->x;
+    const float m = st->m;
+    const int n = pp->n;
+    enum factory_reason fr = lm_check(st);
     if (fr != FACTORY_OK) {
         return fr;
     }
-    for (int k = 0; k < p.np; k++) {
+    for (int k = 0; k < pp->np; k++) {
         if (!isfinite(x[k])) {
             return FACTORY_FAIL_NUMERICAL;
         }
@@ -326,18 +353,33 @@ enum factory_reason factory_fit_sensor(const vec3f_t *v, const float *dt_c, int 
     memset(out, 0, sizeof *out);
     out->l = l_of(x);
     out->h_out = vec3f_scale(vec3f(x[6], x[7], x[8]), m);
-    if (p.drift_offset) {
+    if (pp->drift_offset) {
         out->e_per_c = vec3f_scale(vec3f(x[9], x[10], x[11]), m / FACTORY_TEMP_SCALE_C);
     }
-    if (p.drift_gain) {
-        const float *g = &x[9 + 3 * p.drift_offset];
+    if (pp->drift_gain) {
+        const float *g = &x[9 + 3 * pp->drift_offset];
         out->gamma_per_c = vec3f_scale(vec3f(g[0], g[1], g[2]), 1.0f / FACTORY_TEMP_SCALE_C);
     }
     out->m = m;
-    out->natural_m = natural_m;
-    out->rms = sqrtf(cost_of(&p, x) / (float)n) * m;
-    out->iterations = iterations;
+    out->natural_m = st->natural_m;
+    out->rms = sqrtf(cost_of(pp, x) / (float)n) * m;
+    out->iterations = st->it + 1;
     return FACTORY_OK;
+}
+
+enum factory_reason factory_fit_sensor(const vec3f_t *v, const float *dt_c, int n, float m_known,
+                                       float scale_guess, int fit_offset_drift, int fit_gain_drift,
+                                       struct factory_solve_work *work, struct factory_sensor_fit *out)
+{
+    struct factory_fit_state st;
+    enum factory_reason r = factory_fit_sensor_begin(&st, v, dt_c, n, m_known, scale_guess, fit_offset_drift,
+                                                     fit_gain_drift, work);
+    if (r != FACTORY_OK) {
+        return r;
+    }
+    while (factory_fit_sensor_iterate(&st)) {
+    }
+    return factory_fit_sensor_finish(&st, out);
 }
 
 vec3f_t factory_fit_apply(const struct factory_sensor_fit *f, vec3f_t v, float dt_c)

@@ -9,6 +9,7 @@
 #include "firmware/app_boot.h"
 #include "firmware/app_can.h"
 #include "firmware/cal_solve_job.h"
+#include "firmware/factory_solve_job.h"
 #include "firmware/commands.h"
 #include "firmware/commands_factory_session.h"
 #include "firmware/reply.h"
@@ -91,6 +92,7 @@ void app_poll(struct app *app)
     if (app_solve_busy(app)) {
         app_can_session_route(app, 1);
         commands_report_cal_event(app, cal_solve_job_step(&app->cal, &app->model));
+        factory_report_event(app, factory_solve_job_step(&app->factory_cal));
         app_can_session_route(app, 0);
     }
     if (hal->watchdog_kick) {

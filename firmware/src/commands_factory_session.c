@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "firmware/app_api.h"
+#include "firmware/factory_solve_job.h"
 #include "firmware/param_store.h"
 #include "firmware/reply.h"
 
@@ -94,6 +95,8 @@ static void session_point(struct app *app, struct args *a)
     reply_send(app, &rep);
 }
 
+static void send_result(struct app *app);
+
 void factory_report_event(struct app *app, enum factory_event ev)
 {
     const struct factory_session *s = &app->factory_cal;
@@ -119,6 +122,9 @@ void factory_report_event(struct app *app, enum factory_event ev)
         return;
     case FACTORY_EVENT_POINT_INVALID:
         reply_error(app, ERR_CAL_FAILED, "POINT_INVALID: sensor data missing");
+        return;
+    case FACTORY_EVENT_SOLVED:
+        send_result(app);
         return;
     }
 }
@@ -264,8 +270,9 @@ static void session_end(struct app *app)
         reply_error(app, ERR_STATE, "NO_FACTORY_SESSION");
         return;
     }
-    (void)factory_session_end(s, &app->factory.params, &app->factory.ext);
-    send_result(app);
+    /* The solve runs as a job of bounded steps from the main loop (factory_solve_job.h);
+     * the RESULT goes out when it finishes (FACTORY_EVENT_SOLVED). */
+    factory_solve_job_start(s, &app->factory.params, &app->factory.ext);
 }
 
 void factory_session_command(struct app *app, struct args *a)

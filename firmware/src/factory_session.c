@@ -1,4 +1,5 @@
 #include "firmware/factory_session.h"
+#include "firmware/factory_solve_job.h"
 
 #include <math.h>
 #include <string.h>
@@ -117,16 +118,9 @@ enum factory_event factory_session_sample(struct factory_session *s, uint64_t t_
 enum factory_reason factory_session_end(struct factory_session *s, const struct factory_params *current,
                                         const struct factory_extension *current_ext)
 {
-    struct factory_solve_options opt;
-    memset(&opt, 0, sizeof opt);
-    opt.solve_acc = (s->sensors & FACTORY_SENSORS_ACC) != 0;
-    opt.solve_mag = (s->sensors & FACTORY_SENSORS_MAG) != 0;
-    opt.field_ut = s->field_ut;
-    opt.current = *current;
-    opt.current_ext = *current_ext;
-    s->capture.active = 0;
-    factory_solve(s->pos, s->n, &opt, &s->work, &s->result);
-    s->state = FACTORY_SESSION_SOLVED;
+    factory_solve_job_start(s, current, current_ext);
+    while (factory_solve_job_step(s) != FACTORY_EVENT_SOLVED) {
+    }
     return s->result.reason;
 }
 

@@ -42,6 +42,9 @@ static const char *cmd(const char *line)
     fake_board_rx(&board, line);
     fake_board_rx(&board, "\r\n");
     app_poll(&app);
+    while (app_solve_busy(&app)) {
+        app_poll(&app);   /* FACTORY,END: the solve job's steps, then its RESULT */
+    }
     return board.tx;
 }
 

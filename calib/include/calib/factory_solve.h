@@ -117,6 +117,53 @@ struct factory_solve_work {
     vec3f_t a[FACTORY_MAX_POSITIONS], b[FACTORY_MAX_POSITIONS], u[FACTORY_MAX_POSITIONS];
 };
 
+/* One sensor's Levenberg-Marquardt fit in progress (factory_solve_sensor.c). */
+struct factory_fit_problem {
+    const vec3f_t *u;     /* readings / M */
+    const float *tau;     /* dT / FACTORY_TEMP_SCALE_C */
+    int n, np, drift_offset, drift_gain;
+};
+struct factory_fit_state {
+    struct factory_fit_problem p;
+    float x[15];          /* L (6), h (3), offset drift (3), gain drift (3) */
+    float cost, lambda, m, natural_m;
+    int it, stopped;
+};
+
+/* The solve in stages, for a caller that spreads it over main-loop passes (the firmware's
+ * factory session job); factory_solve() is exactly this sequence, so both give the same
+ * result bit for bit:
+ *     if (factory_solve_stage_begin(&j, pos, n, opt, work, out) == FACTORY_OK
+ *         && factory_solve_stage_sensor_start(&j, 0) == FACTORY_OK) {   (accelerometer)
+ *         while (factory_solve_stage_sensor_iterate(&j)) {}             (one LM iteration)
+ *         if (factory_solve_stage_acc_finish(&j) == FACTORY_OK
+ *             && factory_solve_stage_sensor_start(&j, 1) == FACTORY_OK) {   (magnetometer)
+ *             while (factory_solve_stage_sensor_iterate(&j)) {}
+ *             if (factory_solve_stage_mag_finish(&j) == FACTORY_OK) factory_solve_stage_end(&j);
+ *         }
+ *     }
+ * Each stage returns out->reason; anything but FACTORY_OK ends the solve. pos, opt, work
+ * and out must stay in place until the end. */
+struct factory_solve_job {
+    const struct factory_position *pos;
+    int n;
+    const struct factory_solve_options *opt;
+    struct factory_solve_work *work;
+    struct factory_solve_result *out;
+    int all_temp, drift_offset, drift_gain, fitting;
+    float t_ref;
+    mat3f_t rab, rma;
+    struct factory_fit_state fit;
+};
+enum factory_reason factory_solve_stage_begin(struct factory_solve_job *j, const struct factory_position *pos, int n,
+                                              const struct factory_solve_options *opt,
+                                              struct factory_solve_work *work, struct factory_solve_result *out);
+enum factory_reason factory_solve_stage_sensor_start(struct factory_solve_job *j, int mag);
+int factory_solve_stage_sensor_iterate(struct factory_solve_job *j);
+enum factory_reason factory_solve_stage_acc_finish(struct factory_solve_job *j);
+enum factory_reason factory_solve_stage_mag_finish(struct factory_solve_job *j);
+void factory_solve_stage_end(struct factory_solve_job *j);
+
 /* Solve. n positions (≤ FACTORY_MAX_POSITIONS). O(n · 10^4) flops, stack ~2 KB.
  * Always fills out->reason (and the quality fields reached). */
 void factory_solve(const struct factory_position *pos, int n, const struct factory_solve_options *opt,

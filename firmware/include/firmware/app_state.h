@@ -96,13 +96,14 @@ static inline int app_cal_session_open(const struct app *app)
 }
 static inline int app_factory_session_open(const struct app *app)
 {
-    return app->factory_cal.state == FACTORY_SESSION_COLLECTING || app->factory_cal.state == FACTORY_SESSION_SOLVED;
+    return app->factory_cal.state == FACTORY_SESSION_COLLECTING || app->factory_cal.state == FACTORY_SESSION_SOLVED ||
+           app->factory_cal.state == FACTORY_SESSION_SOLVING;
 }
 
 /* A calibration solve job runs (cal_solve_job.h): the command readers hold their input. */
 static inline int app_solve_busy(const struct app *app)
 {
-    return app->cal.state == CAL_SESSION_SOLVING;
+    return app->cal.state == CAL_SESSION_SOLVING || app->factory_cal.state == FACTORY_SESSION_SOLVING;
 }
 
 #endif /* FIRMWARE_APP_STATE_H */

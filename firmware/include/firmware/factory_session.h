@@ -20,6 +20,7 @@ enum factory_session_state {
     FACTORY_SESSION_IDLE = 0,
     FACTORY_SESSION_COLLECTING = 0x10,  /* START given: taking positions */
     FACTORY_SESSION_SOLVED = 0x11,      /* END given: result held (OK or FAIL) until SAVE/ABORT/START */
+    FACTORY_SESSION_SOLVING = 0x12,     /* END given: the solve job runs (factory_solve_job.h) */
 };
 
 enum factory_sensors { FACTORY_SENSORS_ACC = 1, FACTORY_SENSORS_MAG = 2, FACTORY_SENSORS_BOTH = 3 };
@@ -48,6 +49,7 @@ enum factory_event {
     FACTORY_EVENT_POINT_DONE,
     FACTORY_EVENT_POINT_MOVED,
     FACTORY_EVENT_POINT_INVALID,
+    FACTORY_EVENT_SOLVED,           /* the solve job finished: result in s->result */
 };
 
 struct factory_session {
@@ -60,6 +62,10 @@ struct factory_session {
     enum factory_event event;       /* of the latest sample, until taken */
     struct factory_solve_result result;
     struct factory_solve_work work;
+    /* while FACTORY_SESSION_SOLVING (factory_solve_job.c) */
+    int job_stage;
+    struct factory_solve_options job_opt;
+    struct factory_solve_job job;
 };
 
 void factory_session_start(struct factory_session *s, enum factory_sensors sensors, float field_ut);
@@ -72,7 +78,9 @@ enum factory_event factory_session_sample(struct factory_session *s, uint64_t t_
                                           vec3f_t acc_raw_g, float temp_c);
 /* The latest sample's event, once (then FACTORY_EVENT_NONE). */
 enum factory_event factory_session_take_event(struct factory_session *s);
-/* Stop collecting and solve against the parameters in use; the result is in s->result. */
+/* Stop collecting and solve against the parameters in use; the result is in s->result.
+ * All at once: factory_solve_job_start() and its steps until done (the firmware steps the
+ * job from its main loop instead). */
 enum factory_reason factory_session_end(struct factory_session *s, const struct factory_params *current,
                                         const struct factory_extension *current_ext);
 
