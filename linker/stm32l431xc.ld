@@ -12,9 +12,10 @@
  */
 ENTRY(Reset_Handler)
 
-/* 6.5 KiB: the measured worst case with every handler nested is 5 352 B
- * (tools/stack_report.py, which fails the build above this reserve), 1.3 KiB margin. */
-_stack_size = 0x1A00;
+/* 6 KiB: the measured worst case with every handler nested is 4 168 B since the solves run
+ * as jobs from app_poll instead of under the command path (tools/stack_report.py, which
+ * fails the build above this reserve): 1.9 KiB margin. */
+_stack_size = 0x1800;
 /* RAM budget (issue 15): stack, .data and .bss within 16 KiB of the chip's 64 KiB. */
 _ram_budget = 16K;
 /* The image budget: code and constants (vectors, text, rodata, unwind tables and the .data
