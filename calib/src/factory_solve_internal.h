@@ -27,7 +27,7 @@ enum factory_reason factory_fit_sensor(const vec3f_t *v, const float *dt_c, int 
                                        float scale_guess, int fit_offset_drift, int fit_gain_drift,
                                        struct factory_solve_work *work, struct factory_sensor_fit *out);
 
-/* The same fit, resumable: begin (the algebraic start), iterate (one LM iteration per call,
+/* The same fit, resumable: begin (the algebraic start), iterate (one LM damping try per call,
  * 1 while more are due), finish (determinacy check and results). factory_fit_sensor() is
  * that sequence. */
 enum factory_reason factory_fit_sensor_begin(struct factory_fit_state *st, const vec3f_t *v, const float *dt_c, int n,

@@ -188,10 +188,12 @@ static enum factory_reason from_cal_reason(enum cal_reason r)
     }
 }
 
-/* One Levenberg-Marquardt iteration (the resumable form: factory_fit_sensor_iterate).
- * noinline (here and below): the LM's and the ellipsoid start's frames are then never on the
- * stack together (stack budget, docs/benchmarks.md). Returns 1 while more iterations are due. */
-__attribute__((noinline)) static int lm_iteration(struct factory_fit_state *st)
+/* One damping try of a Levenberg-Marquardt iteration (the resumable form:
+ * factory_fit_sensor_iterate; an iteration is up to 8 tries, each one normal-equation build
+ * and solve). noinline (here and below): the LM's and the ellipsoid start's frames are then
+ * never on the stack together (stack budget, docs/benchmarks.md). Returns 1 while more
+ * tries or iterations are due. */
+__attribute__((noinline)) static int lm_try(struct factory_fit_state *st)
 {
     const struct fit_problem *p = &st->p;
     float *x = st->x;
@@ -199,43 +201,46 @@ __attribute__((noinline)) static int lm_iteration(struct factory_fit_state *st)
     /* One matrix only (stack): the normal equations are rebuilt for each damping try. */
     float a[NP_MAX * NP_MAX], jtr[NP_MAX], diag[NP_MAX], step[NP_MAX];
     float trial[NP_MAX] = {0}; /* the parameters past np are never read, but defined */
-    int accepted = 0;
-    float step_norm = 0.0f;
-    for (int tries = 0; tries < 8 && !accepted; tries++) {
-        normal_equations(p, x, a, jtr);
-        for (int k = 0; k < np; k++) {
-            diag[k] = a[k * np + k];
-            a[k * np + k] += st->lambda * diag[k] + 1e-12f;
-            step[k] = -jtr[k];
-        }
-        if (linalg_cholesky_solve(a, step, np) != 0) {
-            st->lambda *= 10.0f;
-            continue;
-        }
-        step_norm = 0.0f;
+    st->tries++;
+    normal_equations(p, x, a, jtr);
+    for (int k = 0; k < np; k++) {
+        diag[k] = a[k * np + k];
+        a[k * np + k] += st->lambda * diag[k] + 1e-12f;
+        step[k] = -jtr[k];
+    }
+    if (linalg_cholesky_solve(a, step, np) != 0) {
+        st->lambda *= 10.0f;
+    } else {
+        st->step_norm = 0.0f;
         for (int k = 0; k < np; k++) {
             trial[k] = x[k] + step[k];
-            step_norm += step[k] * step[k];
+            st->step_norm += step[k] * step[k];
         }
         float c = cost_of(p, trial);
         if (isfinite(c) && c <= st->cost) {
             memcpy(x, trial, sizeof(float) * (size_t)np);
             float gain = st->cost - c;
             st->cost = c;
-            accepted = 1;
+            st->accepted = 1;
             st->lambda = fmaxf(st->lambda * 0.3f, 1e-7f);
             if (gain <= 1e-7f * st->cost + 1e-14f) {
-                step_norm = 0.0f; /* converged: no measurable improvement */
+                st->step_norm = 0.0f; /* converged: no measurable improvement */
             }
         } else {
             st->lambda *= 4.0f;
         }
     }
-    if (!accepted || step_norm < 1e-14f) {
+    if (!st->accepted && st->tries < 8) {
+        return 1;   /* the next try of this iteration */
+    }
+    if (!st->accepted || st->step_norm < 1e-14f) {
         st->stopped = 1;
         return 0;
     }
     st->it++;
+    st->tries = 0;
+    st->accepted = 0;
+    st->step_norm = 0.0f;
     if (st->it >= FACTORY_LM_MAX_ITER) {
         st->stopped = 1;
         return 0;
@@ -326,13 +331,16 @@ enum factory_reason factory_fit_sensor_begin(struct factory_fit_state *st, const
     }
     st->lambda = 1e-3f;
     st->it = 0;
+    st->tries = 0;
+    st->accepted = 0;
+    st->step_norm = 0.0f;
     st->stopped = 0;
     return FACTORY_OK;
 }
 
 int factory_fit_sensor_iterate(struct factory_fit_state *st)
 {
-    return st->stopped ? 0 : lm_iteration(st);
+    return st->stopped ? 0 : lm_try(st);
 }
 
 enum factory_reason factory_fit_sensor_finish(const struct factory_fit_state *st, struct factory_sensor_fit *out)

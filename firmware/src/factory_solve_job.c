@@ -8,7 +8,7 @@ enum stage {
     STAGE_NONE = 0,
     STAGE_BEGIN,        /* input checks, temperatures, reference temperature */
     STAGE_ACC_START,    /* accelerometer: algebraic start */
-    STAGE_ACC_LM,       /* one LM iteration per step */
+    STAGE_ACC_LM,       /* one LM damping try per step */
     STAGE_ACC_FINISH,   /* its parameters, accelerometer → board alignment */
     STAGE_MAG_START,
     STAGE_MAG_LM,

@@ -34,7 +34,7 @@ target_include_directories(compass-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_options(compass-bench PRIVATE ${COMPASS_WARNINGS} -Wconversion -Wsign-conversion)
 target_link_libraries(compass-bench PRIVATE compass_replay compass_firmware compass_calib m)
 target_link_options(compass-bench PRIVATE -Wl,--wrap=app_poll -Wl,--wrap=mmc5983ma_emu_xfer
-    -Wl,--wrap=adxl355_emu_xfer -Wl,--wrap=emu_board_feed -Wl,--wrap=cal_solve_job_step)
+    -Wl,--wrap=adxl355_emu_xfer -Wl,--wrap=emu_board_feed -Wl,--wrap=cal_solve_job_step -Wl,--wrap=factory_solve_job_step)
 compass_arm_image(compass-bench
     LINKER_SCRIPT ${CMAKE_SOURCE_DIR}/linker/mps2-an386.ld
     FORBID ${COMPASS_FORBIDDEN_SYMBOLS})

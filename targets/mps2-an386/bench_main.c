@@ -43,7 +43,11 @@ static uint64_t s_emu_ticks;
 #include "firmware/cal_solve_job.h"
 enum cal_event __real_cal_solve_job_step(struct cal_session *s, const struct compass_model *model);
 enum cal_event __wrap_cal_solve_job_step(struct cal_session *s, const struct compass_model *model);
-#define BENCH_STAGES 16
+#include "firmware/factory_solve_job.h"
+enum factory_event __real_factory_solve_job_step(struct factory_session *s);
+enum factory_event __wrap_factory_solve_job_step(struct factory_session *s);
+/* Stages: the on-site job's 0..15, the factory job's 16..31. */
+#define BENCH_STAGES 32
 static uint64_t s_step_ticks_max[BENCH_STAGES], s_step_ticks_sum[BENCH_STAGES];
 static uint32_t s_step_n[BENCH_STAGES];
 static uint64_t s_poll_step_ticks;
@@ -138,6 +142,22 @@ enum cal_event __wrap_cal_solve_job_step(struct cal_session *s, const struct com
     uint32_t ticks = ticks_since(t0);
     if (s->state == CAL_SESSION_SOLVING || ev == CAL_EVENT_SOLVED) {
         int k = (stage >= 0 && stage < BENCH_STAGES) ? stage : BENCH_STAGES - 1;
+        s_step_n[k]++;
+        s_step_ticks_sum[k] += ticks;
+        s_step_ticks_max[k] = ticks > s_step_ticks_max[k] ? ticks : s_step_ticks_max[k];
+        s_poll_step_ticks += ticks;
+    }
+    return ev;
+}
+
+enum factory_event __wrap_factory_solve_job_step(struct factory_session *s)
+{
+    int stage = 16 + s->job_stage;
+    uint32_t t0 = systick_now();
+    enum factory_event ev = __real_factory_solve_job_step(s);
+    uint32_t ticks = ticks_since(t0);
+    if (s->state == FACTORY_SESSION_SOLVING || ev == FACTORY_EVENT_SOLVED) {
+        int k = (stage >= 16 && stage < BENCH_STAGES) ? stage : BENCH_STAGES - 1;
         s_step_n[k]++;
         s_step_ticks_sum[k] += ticks;
         s_step_ticks_max[k] = ticks > s_step_ticks_max[k] ? ticks : s_step_ticks_max[k];

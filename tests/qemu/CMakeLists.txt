@@ -37,7 +37,7 @@ else()
     set_tests_properties(qemu_can_matches_compass_sim PROPERTIES
         SKIP_RETURN_CODE 77 TIMEOUT 600
         ENVIRONMENT "QEMU_SYSTEM_ARM=${QEMU_SYSTEM_ARM}")
-    # Issue 15: output cadence through SPACE_ROTATION and SPACE_POINTS solves at 50 Hz
+    # Issue 15: output cadence through SPACE_ROTATION, SPACE_POINTS and factory solves at 50 Hz
     # (compass-bench's per-poll instruction trace, scheduled at 16 MHz).
     set(COMPASS_BENCH_ELF "${CMAKE_SOURCE_DIR}/build/qemu/targets/mps2-an386/compass-bench.elf")
     if(EXISTS "${COMPASS_BENCH_ELF}" AND TARGET scenario-gen)
@@ -45,6 +45,7 @@ else()
             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cadence_test.py
                 --compass-sim $<TARGET_FILE:compass-sim> --scenario-gen $<TARGET_FILE:scenario-gen>
                 --replay-case ${CMAKE_SOURCE_DIR}/tests/replay/replay_case.py
+                --factory-test ${CMAKE_SOURCE_DIR}/tests/replay/factory_procedure_test.py
                 --qemu-bench ${CMAKE_SOURCE_DIR}/tools/qemu_bench.sh --elf ${COMPASS_BENCH_ELF}
                 --scenarios ${CMAKE_SOURCE_DIR}/tests/replay/scenarios)
         set_tests_properties(qemu_cadence_during_solve PROPERTIES

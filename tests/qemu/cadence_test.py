@@ -2,7 +2,8 @@
 """Output cadence during a calibration solve, from Cortex-M4 instruction counts under QEMU.
 
 Runs compass-bench.elf (targets/mps2-an386/bench_main.c) with `-icount shift=0` on a
-SPACE_ROTATION and a SPACE_POINTS calibration at 50 Hz sampling with the highest output
+SPACE_ROTATION and a SPACE_POINTS calibration and a 24-position factory calibration
+(FACTORY,END) at 50 Hz sampling with the highest output
 rate (SET,BAUD,115200 then SET,RATE,50: an output epoch on every sample). The image reads
 SysTick around every app_poll and around every solve-job step and prints one trace line a
 poll ("T <sim µs> <samples> <epoch> <instructions> <step instructions> <emulator>").
@@ -37,18 +38,24 @@ EMULATOR_COLUMN = 5
 
 def run_case(args, name, scenario, session, work):
     keep = os.path.join(work, name)
-    subprocess.run([sys.executable, args.replay_case, "--sim", args.compass_sim, "--gen", args.scenario_gen,
-                    "--scenario", scenario, "--session", session, "--keep", keep],
-                   check=True, stdout=subprocess.DEVNULL)
+    if name == "FACTORY":
+        subprocess.run([sys.executable, args.factory_test, "--sim", args.compass_sim, "--gen", args.scenario_gen,
+                        "--scenario", scenario, "--positions", session, "--keep", keep],
+                       check=True, stdout=subprocess.DEVNULL)
+        log, src_script = os.path.join(keep, "factory.log.csv"), os.path.join(keep, "factory.script")
+    else:
+        subprocess.run([sys.executable, args.replay_case, "--sim", args.compass_sim, "--gen", args.scenario_gen,
+                        "--scenario", scenario, "--session", session, "--keep", keep],
+                       check=True, stdout=subprocess.DEVNULL)
+        log, src_script = os.path.join(keep, "log.csv"), os.path.join(keep, "script.txt")
     script = os.path.join(keep, "script50.txt")
-    with open(os.path.join(keep, "script.txt")) as src, open(script, "w") as dst:
+    with open(src_script) as src, open(script, "w") as dst:
         first = min(float(l.split()[0]) for l in src if l.strip() and not l.startswith("#"))
         src.seek(0)
         dst.write("%.3f $PMCL,SET,BAUD,115200\n%.3f $PMCL,SET,RATE,50\n" % (first - 0.6, first - 0.55))
         dst.write(src.read())
     env = dict(os.environ, QEMU_BENCH_TRACE="1")
-    p = subprocess.run([args.qemu_bench, "--elf", args.elf, "--", "--log", os.path.join(keep, "log.csv"),
-                        "--script", script], capture_output=True, text=True, env=env, timeout=900, cwd=work)
+    p = subprocess.run([args.qemu_bench, "--elf", args.elf, "--", "--log", log, "--script", script], capture_output=True, text=True, env=env, timeout=900, cwd=work)
     if p.returncode != 0:
         sys.exit("%s: compass-bench exited %d: %s" % (name, p.returncode, p.stderr[-2000:]))
     polls = []
@@ -56,9 +63,10 @@ def run_case(args, name, scenario, session, work):
         if line.startswith("T "):
             f = [int(x) for x in line.split()[1:]]
             polls.append(f)
-    results = [l for l in p.stdout.splitlines() if l.startswith("$PMCL,CAL,RESULT")]
+    word = "$PMCL,FACTORY,RESULT" if name == "FACTORY" else "$PMCL,CAL,RESULT"
+    results = [l for l in p.stdout.splitlines() if l.startswith(word)]
     if len(results) != 1 or ",OK," not in results[0]:
-        sys.exit("%s: want one CAL,RESULT,OK, got %r" % (name, results))
+        sys.exit("%s: want one RESULT,OK, got %r" % (name, results))
     acks = [l for l in p.stdout.splitlines() if l.startswith("$PMCL,ACK,SET,RATE,50")]
     if not acks:
         sys.exit("%s: SET,RATE,50 not acknowledged" % name)
@@ -113,6 +121,7 @@ def main():
     ap.add_argument("--compass-sim", required=True)
     ap.add_argument("--scenario-gen", required=True)
     ap.add_argument("--replay-case", required=True)
+    ap.add_argument("--factory-test", required=True)
     ap.add_argument("--qemu-bench", required=True)
     ap.add_argument("--elf", required=True)
     ap.add_argument("--scenarios", required=True)
@@ -123,7 +132,8 @@ def main():
     failures = 0
     with tempfile.TemporaryDirectory() as work:
         cases = [("SPACE_ROTATION", os.path.join(args.scenarios, "rotation_eval.scn"), "SPACE_ROTATION:0:2"),
-                 ("SPACE_POINTS", os.path.join(args.scenarios, "space12_eval.scn"), "SPACE_POINTS:0:12")]
+                 ("SPACE_POINTS", os.path.join(args.scenarios, "space12_eval.scn"), "SPACE_POINTS:0:12"),
+                 ("FACTORY", os.path.join(args.scenarios, "factory_procedure.scn"), "24")]
         for name, scn, session in cases:
             polls, result, bench = run_case(args, name, scn, session, work)
             steps = [p[4] for p in polls if p[4]]

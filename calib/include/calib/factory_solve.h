@@ -126,8 +126,8 @@ struct factory_fit_problem {
 struct factory_fit_state {
     struct factory_fit_problem p;
     float x[15];          /* L (6), h (3), offset drift (3), gain drift (3) */
-    float cost, lambda, m, natural_m;
-    int it, stopped;
+    float cost, lambda, m, natural_m, step_norm;
+    int it, tries, accepted, stopped;
 };
 
 /* The solve in stages, for a caller that spreads it over main-loop passes (the firmware's
@@ -135,7 +135,7 @@ struct factory_fit_state {
  * result bit for bit:
  *     if (factory_solve_stage_begin(&j, pos, n, opt, work, out) == FACTORY_OK
  *         && factory_solve_stage_sensor_start(&j, 0) == FACTORY_OK) {   (accelerometer)
- *         while (factory_solve_stage_sensor_iterate(&j)) {}             (one LM iteration)
+ *         while (factory_solve_stage_sensor_iterate(&j)) {}             (one LM damping try)
  *         if (factory_solve_stage_acc_finish(&j) == FACTORY_OK
  *             && factory_solve_stage_sensor_start(&j, 1) == FACTORY_OK) {   (magnetometer)
  *             while (factory_solve_stage_sensor_iterate(&j)) {}

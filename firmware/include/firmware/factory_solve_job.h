@@ -1,7 +1,7 @@
 /*
  * factory_solve_job.h — the factory solve (FACTORY,END) as a job of bounded steps, so the
  * main loop keeps its output cadence while it solves: the stages of calib/factory_solve.h,
- * one Levenberg-Marquardt iteration a step. The arithmetic is factory_solve()'s in the
+ * one Levenberg-Marquardt damping try a step. The arithmetic is factory_solve()'s in the
  * same order (bit-identical result). While SOLVING the session takes no samples and the
  * command reader holds further lines.
  */
