@@ -2,6 +2,7 @@
 #include "calib/angles.h"
 
 #include <math.h>
+#include "calib/trig.h"
 
 
 float angle_wrap_360(float deg)
@@ -73,7 +74,7 @@ void attitude_compute(vec3f_t acc, vec3f_t mag, struct attitude *out)
     /* Eq. 2: M2 = Ry(β)·Rx(γ)·M1, on the unit field so that huge readings cannot
      * overflow the squares below. */
     vec3f_t mu = vec3f_scale(mag, 1.0f / mag_norm);
-    float cb = cosf(beta), sb = sinf(beta), cg = cosf(gamma), sg = sinf(gamma);
+    float cb = trig_cosf(beta), sb = trig_sinf(beta), cg = trig_cosf(gamma), sg = trig_sinf(gamma);
     float my1 = cg * mu.y - sg * mu.z;
     float mz1 = sg * mu.y + cg * mu.z;
     vec3f_t m2 = vec3f(cb * mu.x + sb * mz1, my1, -sb * mu.x + cb * mz1);

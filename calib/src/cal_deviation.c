@@ -6,6 +6,7 @@
 
 #include <math.h>
 #include <string.h>
+#include "calib/trig.h"
 
 /* Information per point below which a harmonic is not determined (uniform headings give
  * 0.5 for every sin/cos term, 1 for the constant). */
@@ -15,10 +16,10 @@ static void basis(float h_deg, float f[5])
 {
     float h = h_deg * RAD_PER_DEG;
     f[0] = 1.0f;
-    f[1] = sinf(h);
-    f[2] = cosf(h);
-    f[3] = sinf(2.0f * h);
-    f[4] = cosf(2.0f * h);
+    f[1] = trig_sinf(h);
+    f[2] = trig_cosf(h);
+    f[3] = trig_sinf(2.0f * h);
+    f[4] = trig_cosf(2.0f * h);
 }
 
 float cal_deviation_at(const struct deviation_params *p, float heading_deg)

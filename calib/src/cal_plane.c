@@ -7,6 +7,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include "calib/trig.h"
 
 /* A horizontal field below this cannot give a heading (near the magnetic poles). */
 #define MIN_HORIZ_UT 2.0f
@@ -176,7 +177,7 @@ static enum cal_reason finish(const struct ellipse_solution *sol, const vec3f_t 
     /* Vertical hard iron: only with a known vertical field (F·sin dip). */
     float hz = 0.0f;
     if (opt->expected_field_ut > 0.0f && isfinite(opt->expected_dip_deg)) {
-        hz = mean_z - opt->expected_field_ut * sinf(opt->expected_dip_deg * RAD_PER_DEG);
+        hz = mean_z - opt->expected_field_ut * trig_sinf(opt->expected_dip_deg * RAD_PER_DEG);
     }
     mat3f_t a = {{{sol->w[0][0], sol->w[0][1], 0.0f}, {sol->w[1][0], sol->w[1][1], 0.0f},
                   {0.0f, 0.0f, 1.0f}}};

@@ -6,6 +6,7 @@
 #include "calib/attitude.h"
 #include "calib/linalg.h"
 #include "calib/angles.h"
+#include "calib/trig.h"
 
 #define MAX_P 9
 
@@ -159,8 +160,8 @@ int cal_predict_space_begin(struct cal_predict_state *st, const struct ellipsoid
     }
     st->hard_iron_ut = sol->hard_iron_ut;
     st->f = sol->field_ut;
-    st->cd = cosf(dip_deg * RAD_PER_DEG);
-    st->sd = sinf(dip_deg * RAD_PER_DEG);
+    st->cd = trig_cosf(dip_deg * RAD_PER_DEG);
+    st->sd = trig_sinf(dip_deg * RAD_PER_DEG);
     return 0;
 }
 
@@ -175,10 +176,10 @@ int cal_predict_space_iterate(struct cal_predict_state *st, int max_attitudes)
     const float f = st->f, cd = st->cd, sd = st->sd;
     for (int done = 0; done < max_attitudes && st->index < PREDICT_TILTS * PREDICT_HEADINGS; done++, st->index++) {
         const int t = st->index / PREDICT_HEADINGS, k = st->index % PREDICT_HEADINGS;
-        float cp = cosf(tilts[t][0] * RAD_PER_DEG), sp = sinf(tilts[t][0] * RAD_PER_DEG);
-        float cr = cosf(tilts[t][1] * RAD_PER_DEG), sr = sinf(tilts[t][1] * RAD_PER_DEG);
+        float cp = trig_cosf(tilts[t][0] * RAD_PER_DEG), sp = trig_sinf(tilts[t][0] * RAD_PER_DEG);
+        float cr = trig_cosf(tilts[t][1] * RAD_PER_DEG), sr = trig_sinf(tilts[t][1] * RAD_PER_DEG);
         {
-            float psi = (float)k * 30.0f * RAD_PER_DEG, cy = cosf(psi), sy = sinf(psi);
+            float psi = (float)k * 30.0f * RAD_PER_DEG, cy = trig_cosf(psi), sy = trig_sinf(psi);
             /* Body = (Rz(ψ)·Ry(θ)·Rx(φ))ᵀ·NED for the field (f cd, 0, f sd) and gravity. */
             vec3f_t n1 = vec3f(cy * f * cd, -sy * f * cd, f * sd);             /* Rzᵀ */
             vec3f_t n2 = vec3f(cp * n1.x - sp * n1.z, n1.y, sp * n1.x + cp * n1.z); /* Ryᵀ */

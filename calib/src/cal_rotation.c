@@ -6,6 +6,7 @@
 
 #include <math.h>
 #include <string.h>
+#include "calib/trig.h"
 
 #define MAX_ITER 10
 
@@ -17,7 +18,7 @@ mat3f_t cal_rotation_from_vector(vec3f_t w)
         return r;
     }
     vec3f_t k = vec3f_scale(w, 1.0f / th);
-    float c = cosf(th), s = sinf(th), v = 1.0f - c;
+    float c = trig_cosf(th), s = trig_sinf(th), v = 1.0f - c;
     r.m[0][0] = c + k.x * k.x * v;
     r.m[0][1] = k.x * k.y * v - k.z * s;
     r.m[0][2] = k.x * k.z * v + k.y * s;

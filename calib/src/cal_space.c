@@ -7,6 +7,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include "calib/trig.h"
 
 #define MAX_RETAINED CAL_POINT_BUFFER_MAX
 
@@ -286,7 +287,7 @@ enum cal_reason cal_space_stage_finish(struct cal_space_work *w)
             q->residual_rms_ut, n, 9, (use_sphere ? 4 : 9) + (rotation_done ? 3 : 0), horiz);
     }
 
-    float horiz_ut = sol.field_ut * cosf(q->dip_deg * RAD_PER_DEG);
+    float horiz_ut = sol.field_ut * trig_cosf(q->dip_deg * RAD_PER_DEG);
     float noise_deg = (horiz_ut > 0.0f) ? DEG_PER_RAD * noise_ut / horiz_ut : INFINITY;
     if (q->heading_error_deg > opt->max_predicted_error_deg &&
         q->heading_error_deg > CAL_MAX_GEOMETRY_DILUTION * noise_deg) {
@@ -296,7 +297,7 @@ enum cal_reason cal_space_stage_finish(struct cal_space_work *w)
 
     /* Reported: the largest error expected over attitudes. The rotation step's error moves
      * the heading by about δ/cos(dip) (a tilt-axis error mixes the vertical field in). */
-    float cos_dip = fmaxf(cosf(q->dip_deg * RAD_PER_DEG), 0.1f);
+    float cos_dip = fmaxf(trig_cosf(q->dip_deg * RAD_PER_DEG), 0.1f);
     float rot_term = rot_se_deg / cos_dip;
     q->heading_error_max_deg = CAL_PREDICT_MAX_FACTOR * sqrtf(q->heading_error_deg * q->heading_error_deg +
                                                               rot_term * rot_term);

@@ -3,6 +3,7 @@
 #include <math.h>
 
 #include "calib/rotation.h"
+#include "calib/trig.h"
 
 void factory_params_nominal(struct factory_params *p)
 {
@@ -15,9 +16,9 @@ void factory_params_nominal(struct factory_params *p)
 
 mat3f_t factory_nonorth_matrix(vec3f_t t)
 {
-    float ca = cosf(t.x), sa = sinf(t.x);
-    float cb = cosf(t.y), sb = sinf(t.y);
-    float cc = cosf(t.z), sc = sinf(t.z);
+    float ca = trig_cosf(t.x), sa = trig_sinf(t.x);
+    float cb = trig_cosf(t.y), sb = trig_sinf(t.y);
+    float cc = trig_cosf(t.z), sc = trig_sinf(t.z);
     mat3f_t m = {{{ca * cc, 0.0f, 0.0f}, {ca * sc, cb, 0.0f}, {sa, sb, 1.0f}}};
     return m;
 }

@@ -9,6 +9,7 @@
 #include "calib/cal_rotation.h"
 #include "calib/ellipsoid_fit.h"
 #include "factory_solve_internal.h"
+#include "calib/trig.h"
 
 #define RAD_TO_DEG 57.29577951308232f
 /* Usable reference headings: below this |pitch| the heading is well defined. */
@@ -174,8 +175,8 @@ static void heading_check(const struct factory_position *pos, int n, const vec3f
             continue;
         }
         diff[k] = angle_wrap_180(att.heading_deg - pos[i].ref_heading_deg);
-        s += sinf(diff[k] / RAD_TO_DEG);
-        c += cosf(diff[k] / RAD_TO_DEG);
+        s += trig_sinf(diff[k] / RAD_TO_DEG);
+        c += trig_cosf(diff[k] / RAD_TO_DEG);
         k++;
     }
     out->heading_ref_count = k;
@@ -398,7 +399,7 @@ enum factory_reason factory_solve_stage_mag_finish(struct factory_solve_job *j)
             return out->reason;
         }
         out->dip_deg = rot.dip_deg;
-        out->dip_rms_deg = rot.residual_rms / cosf(rot.dip_deg / RAD_TO_DEG) * RAD_TO_DEG;
+        out->dip_rms_deg = rot.residual_rms / trig_cosf(rot.dip_deg / RAD_TO_DEG) * RAD_TO_DEG;
         out->mag_align_axes = rot.observed_axes;
         if (!(out->dip_rms_deg <= FACTORY_MAX_DIP_RMS_DEG)) {
             out->reason = FACTORY_FAIL_FIELD_NOT_UNIFORM;

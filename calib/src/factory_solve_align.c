@@ -3,14 +3,15 @@
 
 #include "calib/factory_solve.h"
 #include "calib/linalg.h"
+#include "calib/trig.h"
 
 #define DEG_TO_RAD 0.017453292519943295f
 
 vec3f_t factory_gravity_from_angles(float pitch_deg, float roll_deg)
 {
     /* Third row of (Rz·Ry·Rx)ᵀ applied to down = (0, 0, 1): gravity-positive reading. */
-    float sp = sinf(pitch_deg * DEG_TO_RAD), cp = cosf(pitch_deg * DEG_TO_RAD);
-    float sr = sinf(roll_deg * DEG_TO_RAD), cr = cosf(roll_deg * DEG_TO_RAD);
+    float sp = trig_sinf(pitch_deg * DEG_TO_RAD), cp = trig_cosf(pitch_deg * DEG_TO_RAD);
+    float sr = trig_sinf(roll_deg * DEG_TO_RAD), cr = trig_cosf(roll_deg * DEG_TO_RAD);
     return vec3f(-sp, sr * cp, cr * cp);
 }
 

@@ -3,12 +3,13 @@
 #include <math.h>
 
 #include "calib/angles.h"
+#include "calib/trig.h"
 
 mat3f_t rotation_zyx_deg(vec3f_t angles_deg)
 {
-    float ca = cosf(angles_deg.x * RAD_PER_DEG), sa = sinf(angles_deg.x * RAD_PER_DEG);
-    float cb = cosf(angles_deg.y * RAD_PER_DEG), sb = sinf(angles_deg.y * RAD_PER_DEG);
-    float cg = cosf(angles_deg.z * RAD_PER_DEG), sg = sinf(angles_deg.z * RAD_PER_DEG);
+    float ca = trig_cosf(angles_deg.x * RAD_PER_DEG), sa = trig_sinf(angles_deg.x * RAD_PER_DEG);
+    float cb = trig_cosf(angles_deg.y * RAD_PER_DEG), sb = trig_sinf(angles_deg.y * RAD_PER_DEG);
+    float cg = trig_cosf(angles_deg.z * RAD_PER_DEG), sg = trig_sinf(angles_deg.z * RAD_PER_DEG);
     mat3f_t rz = {{{cg, -sg, 0.0f}, {sg, cg, 0.0f}, {0.0f, 0.0f, 1.0f}}};
     mat3f_t ry = {{{cb, 0.0f, sb}, {0.0f, 1.0f, 0.0f}, {-sb, 0.0f, cb}}};
     mat3f_t rx = {{{1.0f, 0.0f, 0.0f}, {0.0f, ca, -sa}, {0.0f, sa, ca}}};

@@ -6,6 +6,7 @@
 
 #include "wmm_internal.h"
 #include "calib/angles.h"
+#include "calib/trig.h"
 
 /* WGS84 ellipsoid: semi-major axis and first eccentricity squared e^2 = f (2 - f),
  * f = 1 / 298.257223563. */
@@ -19,24 +20,24 @@ void wmm_sincos_deg(float angle_deg, float *sin_out, float *cos_out)
     float s, c;
     if (angle_deg > 135.0f) {
         float r = (angle_deg - 180.0f) * RAD_PER_DEG;
-        s = -sinf(r);
-        c = -cosf(r);
+        s = -trig_sinf(r);
+        c = -trig_cosf(r);
     } else if (angle_deg > 45.0f) {
         float r = (angle_deg - 90.0f) * RAD_PER_DEG;
-        s = cosf(r);
-        c = -sinf(r);
+        s = trig_cosf(r);
+        c = -trig_sinf(r);
     } else if (angle_deg >= -45.0f) {
         float r = angle_deg * RAD_PER_DEG;
-        s = sinf(r);
-        c = cosf(r);
+        s = trig_sinf(r);
+        c = trig_cosf(r);
     } else if (angle_deg >= -135.0f) {
         float r = (angle_deg + 90.0f) * RAD_PER_DEG;
-        s = -cosf(r);
-        c = sinf(r);
+        s = -trig_cosf(r);
+        c = trig_sinf(r);
     } else {
         float r = (angle_deg + 180.0f) * RAD_PER_DEG;
-        s = -sinf(r);
-        c = -cosf(r);
+        s = -trig_sinf(r);
+        c = -trig_cosf(r);
     }
     /* +0 instead of -0 (cos 90 = -sin 0 above): a pole gives cos_psi = +0, and no -0 can
      * reach the atan2f() calls, whose result depends on the sign of a zero. */

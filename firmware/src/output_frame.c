@@ -5,6 +5,7 @@
 
 #include "calib/attitude.h"
 #include "calib/angles.h"
+#include "calib/trig.h"
 
 
 void output_accum_reset(struct output_accum *a)
@@ -16,12 +17,12 @@ void output_accum_add_attitude(struct output_accum *a, float heading_deg, int he
                                float pitch_deg, float roll_deg)
 {
     if (heading_valid) {
-        a->sum_hs += sinf(heading_deg * RAD_PER_DEG);
-        a->sum_hc += cosf(heading_deg * RAD_PER_DEG);
+        a->sum_hs += trig_sinf(heading_deg * RAD_PER_DEG);
+        a->sum_hc += trig_cosf(heading_deg * RAD_PER_DEG);
         a->heading_count++;
     }
-    a->sum_rs += sinf(roll_deg * RAD_PER_DEG);
-    a->sum_rc += cosf(roll_deg * RAD_PER_DEG);
+    a->sum_rs += trig_sinf(roll_deg * RAD_PER_DEG);
+    a->sum_rc += trig_cosf(roll_deg * RAD_PER_DEG);
     a->sum_pitch += pitch_deg;
     a->count++;
 }

@@ -3,6 +3,7 @@
 set(CALFIT_SUPPORT synth.c space_case.c)
 
 compass_unit_test(test_calib_space_fit test_space_fit.c ${CALFIT_SUPPORT})
+compass_unit_test(test_trig test_trig.c)
 compass_unit_test(test_calib_vs_eigen test_vs_eigen.cpp eigen_reference.cpp ${CALFIT_SUPPORT})
 # Eigen's own headers trip GCC 12's -Wmaybe-uninitialized under -Werror (not our code).
 compass_unit_test(test_calib_rotation_acc_vs_eigen test_rotation_acc_vs_eigen.cpp ${CALFIT_SUPPORT})
