@@ -41,6 +41,15 @@ if(COMPASS_BOARD STREQUAL "host")
     endif()
 endif()
 
+# The product image links with LTO (-3.0 KiB of flash, docs/benchmarks.md). Its stack bound
+# comes from the link-time code generation's own .su/.ci (the -fstack-usage
+# -fcallgraph-info=su of the toolchain flags reach the LTO link: <elf>.ltrans<N>.ltrans.ci,
+# read by tools/stack_report.py). The QEMU images stay without LTO: their link wraps
+# app_poll and the solve steps for the instruction counts (--wrap and LTO do not mix).
+if(COMPASS_BOARD STREQUAL "stm32l431")
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+endif()
+
 add_subdirectory(calib)
 add_subdirectory(hal)
 add_subdirectory(firmware)

@@ -12,19 +12,20 @@
  */
 ENTRY(Reset_Handler)
 
-/* 6 KiB: the measured worst case with every handler nested is 4 168 B since the solves run
- * as jobs from app_poll instead of under the command path (tools/stack_report.py, which
- * fails the build above this reserve): 1.9 KiB margin. */
+/* 6 KiB: the measured worst case with every handler nested is 4 896 B in the LTO image
+ * (4 168 B without LTO) since the solves run as jobs from app_poll instead of under the
+ * command path (tools/stack_report.py, which fails the stack target above this reserve):
+ * 1.2 KiB margin. */
 _stack_size = 0x1800;
 /* RAM budget (issue 15): stack, .data and .bss within 16 KiB of the chip's 64 KiB. */
 _ram_budget = 16K;
 /* The image budget: code and constants (vectors, text, rodata, unwind tables and the .data
  * initialisers), so growth is caught at link time (tools/memory_report.py prints the
- * figures). It was 64 KiB for the core alone; the factory solve (~13 KiB), the NMEA 2000
- * node (~7.5 KiB) and the sensor drivers did not fit it, so it is 96 KiB of the 240 KiB
- * the chip leaves for the image (docs/benchmarks.md: what a diet back towards 64 KiB
- * would take). */
-_image_budget = 96K;
+ * figures). It was 64 KiB for the core alone; with the factory solve (14 KiB), the NMEA
+ * 2000 node (7 KiB) and the sensor drivers (4 KiB) the image is 82 KiB after issue 15's
+ * diet (LTO, own sin/cos, no 64-bit division), so the budget is 84 KiB of the 240 KiB the
+ * chip leaves for the image (docs/benchmarks.md: what each feature costs). */
+_image_budget = 84K;
 
 MEMORY
 {

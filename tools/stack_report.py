@@ -60,29 +60,38 @@ class Graph:
         self.calls.setdefault(src, set()).add(dst)
 
 
-def read_callgraphs(build_dir, g):
-    for root, _, files in os.walk(build_dir):
-        if "CompilerId" in root:
-            continue
-        for f in files:
-            if not f.endswith(".ci"):
-                continue
-            with open(os.path.join(root, f), errors="replace") as fh:
-                for line in fh:
-                    m = NODE_RE.match(line.strip())
-                    if m:
-                        title, label = m.group(1), m.group(2)
-                        b = BYTES_RE.search(label)
-                        if b:
-                            g.frame[title] = int(b.group(1))
-                            g.kind[title] = b.group(2)
-                            g.defined.add(title)
-                            parts = label.split("\\n")
-                            g.where[title] = parts[1] if len(parts) > 1 else ""
-                        continue
-                    m = EDGE_RE.match(line.strip())
-                    if m:
-                        g.add_call(m.group(1), m.group(2))
+def lto_callgraphs(elf):
+    """The LTO link's own call graphs (<elf>.ltrans<N>.ltrans.ci next to the image, written
+    by the link-time code generation with -fstack-usage -fcallgraph-info=su), from this
+    link (not older than the image by more than a minute); [] for an image built without
+    LTO."""
+    d, base = os.path.split(os.path.abspath(elf))
+    t = os.path.getmtime(elf)
+    return [os.path.join(d, f) for f in sorted(os.listdir(d))
+            if f.startswith(base + ".ltrans") and f.endswith(".ci") and os.path.getmtime(os.path.join(d, f)) >= t - 60]
+
+
+def read_callgraphs(build_dir, g, only=None):
+    """Every .ci under build_dir, or only the files given (an LTO image's ltrans graphs)."""
+    paths = list(only) if only else [os.path.join(root, f) for root, _, files in os.walk(build_dir)
+                                     if "CompilerId" not in root for f in files if f.endswith(".ci")]
+    for path in paths:
+        with open(path, errors="replace") as fh:
+            for line in fh:
+                m = NODE_RE.match(line.strip())
+                if m:
+                    title, label = m.group(1), m.group(2)
+                    b = BYTES_RE.search(label)
+                    if b:
+                        g.frame[title] = int(b.group(1))
+                        g.kind[title] = b.group(2)
+                        g.defined.add(title)
+                        parts = label.split("\\n")
+                        g.where[title] = parts[1] if len(parts) > 1 else ""
+                    continue
+                m = EDGE_RE.match(line.strip())
+                if m:
+                    g.add_call(m.group(1), m.group(2))
 
 
 def read_disassembly(elf, objdump):
@@ -165,7 +174,8 @@ def main():
         elf = elves[0]
 
     g = Graph()
-    read_callgraphs(a.build_dir, g)
+    lto = lto_callgraphs(elf)
+    read_callgraphs(a.build_dir, g, lto)
     linked, absval = elf_symbols(elf, a.nm)
     disasm = read_disassembly(elf, a.objdump)
 
@@ -259,6 +269,8 @@ def main():
         return res
 
     print(f"stack report for {elf}")
+    if lto:
+        print(f"  LTO image: frames and calls from the link-time code generation ({len(lto)} ltrans .ci files)")
     print(f"  {len(ours)} of our functions linked (frames from .su/.ci); library functions "
           f"from the disassembly; indirect calls -> {len(indirect_targets)} candidate targets "
           f"({len(leaf_targets)} of them make no indirect call)")

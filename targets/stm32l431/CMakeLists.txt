@@ -29,6 +29,8 @@ compass_arm_image(firmware
 # (tools/memory_report.py), from this build: image, static RAM, struct sizes, worst stack.
 add_library(memory_sizes OBJECT memory_sizes.c)
 target_link_libraries(memory_sizes PRIVATE compass_firmware)
+# A real object (not LTO bytecode), so that nm -S sees the arrays.
+set_target_properties(memory_sizes PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
 find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_Interpreter_FOUND)
     set(STACK_TXT ${CMAKE_CURRENT_BINARY_DIR}/firmware.stack.txt)
