@@ -3,7 +3,8 @@
 
     tools/flash_by_feature.py build/arm/targets/stm32l431/firmware.map
 
-Every input section the linker placed in .isr_vector, .text, .rodata, .ARM.exidx or .data
+Run it on a build without LTO (the LTO image's map charges everything to its ltrans
+partitions): every input section the linker placed in .isr_vector, .text, .rodata, .ARM.exidx or .data
 (the .data initialisers are flash too) is charged to its object file, and each object file
 to one feature by its source name (FEATURES below; libraries by archive member). Prints a
 Markdown table (docs/benchmarks.md, "What each feature costs"). Alignment padding between

@@ -5,7 +5,7 @@ docs/ can quote one table instead of drifting numbers.
     tools/memory_report.py --elf firmware.elf --sizes memory_sizes.c.obj --stack-report OUT.txt
 
 Prints a Markdown table: flash used by the image (code + constants + .data initialisers)
-against its image budget (the linker script's _image_budget, 96 KiB), static RAM (.data + .bss), the reserved stack, the target's sizes
+against its image budget (the linker script's _image_budget, 84 KiB), static RAM (.data + .bss), the reserved stack, the target's sizes
 of struct app, struct cal_session and struct compass_model (nm -S of an object compiled
 with the image's flags), and the worst-case stack (tools/stack_report.py's output).
 """
@@ -42,7 +42,7 @@ def main():
     ap.add_argument("--stack-report", required=True, help="output of tools/stack_report.py")
     ap.add_argument("--size", default="arm-none-eabi-size")
     ap.add_argument("--nm", default="arm-none-eabi-nm")
-    ap.add_argument("--budget", type=int, default=96 * 1024)
+    ap.add_argument("--budget", type=int, default=84 * 1024)
     a = ap.parse_args()
 
     sec = sections(a.elf, a.size)
