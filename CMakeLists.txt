@@ -46,7 +46,8 @@ endif()
 # -fcallgraph-info=su of the toolchain flags reach the LTO link: <elf>.ltrans<N>.ltrans.ci,
 # read by tools/stack_report.py). The QEMU images stay without LTO: their link wraps
 # app_poll and the solve steps for the instruction counts (--wrap and LTO do not mix).
-if(COMPASS_BOARD STREQUAL "stm32l431")
+option(COMPASS_LTO "product image (stm32l431) with link-time optimisation" ON)
+if(COMPASS_BOARD STREQUAL "stm32l431" AND COMPASS_LTO)
     set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
 endif()
 
