@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "firmware/app_api.h"
+#include "firmware/factory_solve_job.h"
 #include "firmware/param_store.h"
 #include "firmware/reply.h"
 
@@ -50,6 +51,11 @@ static void session_start(struct app *app, struct args *a)
         reply_error(app, ERR_STATE, "SESSION_ACTIVE: END or ABORT first");
         return;
     }
+    if (app_cal_session_open(app)) {
+        /* The two sessions share their RAM (app_state.h). */
+        reply_error(app, ERR_STATE, "CAL_SESSION_OPEN: CAL,SAVE or CAL,ABORT first");
+        return;
+    }
     factory_session_start(&app->factory_cal, sensor_names[which].sensors, field);
     ack_echo(app, a);
 }
@@ -89,6 +95,8 @@ static void session_point(struct app *app, struct args *a)
     reply_send(app, &rep);
 }
 
+static void send_result(struct app *app);
+
 void factory_report_event(struct app *app, enum factory_event ev)
 {
     const struct factory_session *s = &app->factory_cal;
@@ -114,6 +122,9 @@ void factory_report_event(struct app *app, enum factory_event ev)
         return;
     case FACTORY_EVENT_POINT_INVALID:
         reply_error(app, ERR_CAL_FAILED, "POINT_INVALID: sensor data missing");
+        return;
+    case FACTORY_EVENT_SOLVED:
+        send_result(app);
         return;
     }
 }
@@ -259,8 +270,9 @@ static void session_end(struct app *app)
         reply_error(app, ERR_STATE, "NO_FACTORY_SESSION");
         return;
     }
-    (void)factory_session_end(s, &app->factory.params, &app->factory.ext);
-    send_result(app);
+    /* The solve runs as a job of bounded steps from the main loop (factory_solve_job.h);
+     * the RESULT goes out when it finishes (FACTORY_EVENT_SOLVED). */
+    factory_solve_job_start(s, &app->factory.params, &app->factory.ext);
 }
 
 void factory_session_command(struct app *app, struct args *a)
@@ -272,7 +284,9 @@ void factory_session_command(struct app *app, struct args *a)
     } else if (arg_is(a, 0, "END") && argc_left(a) == 1) {
         session_end(app);
     } else if (arg_is(a, 0, "ABORT") && argc_left(a) == 1) {
-        factory_session_abort(&app->factory_cal);
+        if (app_factory_session_open(app)) {
+            factory_session_abort(&app->factory_cal);   /* an on-site session is not touched */
+        }
         ack_echo(app, a);
     } else {
         reply_error(app, ERR_BAD_ARG, "UNKNOWN_FACTORY_COMMAND");
@@ -282,7 +296,7 @@ void factory_session_command(struct app *app, struct args *a)
 int factory_session_save(struct app *app, struct args *a)
 {
     struct factory_session *s = &app->factory_cal;
-    if (s->state == FACTORY_SESSION_IDLE) {
+    if (!app_factory_session_open(app)) {
         return 0;
     }
     if (s->state == FACTORY_SESSION_COLLECTING) {
