@@ -41,7 +41,13 @@ struct points {
     vec3f_t h;
     const vec3f_t *m;
     const vec3f_t *acc;
+    vec3f_t acc_offset;   /* subtracted from every acc (on-site accelerometer offset) */
 };
+
+static vec3f_t gravity(const struct points *p, int i)
+{
+    return vec3f_sub(p->acc[i], p->acc_offset);
+}
 
 static vec3f_t corrected(const struct points *p, int i)
 {
@@ -58,7 +64,7 @@ static float build_normal(const mat3f_t *r, float s, const struct points *pts, i
     float ss = 0.0f;
     for (int i = 0; i < n; i++) {
         vec3f_t bu = unit(corrected(pts, i));
-        vec3f_t gb = mat3f_tmul_vec(r, unit(pts->acc[i]));   /* R^T g */
+        vec3f_t gb = mat3f_tmul_vec(r, unit(gravity(pts, i)));   /* R^T g */
         float res = vec3f_dot(gb, bu) - s;
         vec3f_t e = vec3f_cross(bu, gb);                /* d res / d δ */
         float j[4] = {e.x, e.y, e.z, -1.0f};
@@ -92,7 +98,14 @@ enum cal_reason cal_rotation_solve(const mat3f_t *w, vec3f_t h, const vec3f_t *m
                                    const vec3f_t *acc, int n, int max_iter,
                                    struct cal_rotation_result *out)
 {
-    const struct points pts = {w, h, m, acc};
+    return cal_rotation_solve_acc_offset(w, h, m, acc, vec3f(0.0f, 0.0f, 0.0f), n, max_iter, out);
+}
+
+enum cal_reason cal_rotation_solve_acc_offset(const mat3f_t *w, vec3f_t h, const vec3f_t *m, const vec3f_t *acc,
+                                              vec3f_t acc_offset_g, int n, int max_iter,
+                                              struct cal_rotation_result *out)
+{
+    const struct points pts = {w, h, m, acc, acc_offset_g};
     out->r = mat3f_identity();
     out->sin_dip = NAN;
     out->dip_deg = NAN;
@@ -111,11 +124,12 @@ enum cal_reason cal_rotation_solve(const mat3f_t *w, vec3f_t h, const vec3f_t *m
     for (int i = 0; i < n; i++) {
         vec3f_t bi = corrected(&pts, i);
         float nb = vec3f_is_finite(bi) ? vec3f_norm(bi) : 0.0f;
-        float ng = vec3f_is_finite(acc[i]) ? vec3f_norm(acc[i]) : 0.0f;
+        vec3f_t gi = gravity(&pts, i);
+        float ng = vec3f_is_finite(gi) ? vec3f_norm(gi) : 0.0f;
         if (!(nb > 0.0f) || !(ng > 0.0f) || !isfinite(nb) || !isfinite(ng)) {
             return CAL_FAIL_INVALID_INPUT;
         }
-        s += vec3f_dot(bi, acc[i]) / (nb * ng);
+        s += vec3f_dot(bi, gi) / (nb * ng);
     }
     s /= (float)n;   /* start: mean sin(dip) with R = I */
     mat3f_t r = mat3f_identity();

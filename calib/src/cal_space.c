@@ -28,6 +28,8 @@ void cal_space_options_default(struct cal_space_options *opt)
     opt->rotation_acc_g = NULL;
     opt->rotation_n = 0;
     opt->rotation_acc = NULL;
+    opt->acc_offset_g = vec3f(0.0f, 0.0f, 0.0f);
+    opt->acc_offset_std_err_g = 0.0f;
 }
 
 static enum cal_reason fail(struct cal_result *out, enum cal_reason why)
@@ -166,7 +168,8 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
         struct cal_rotation_result rr;
         enum cal_reason r = separate ? cal_rotation_solve(&sol.w, sol.hard_iron_ut, opt->rotation_mag_ut, opt->rotation_acc_g,
                                           opt->rotation_n, 8, &rr)
-                     : cal_rotation_solve(&sol.w, sol.hard_iron_ut, mag_ut, acc_g, n, 8, &rr);
+                     : cal_rotation_solve_acc_offset(&sol.w, sol.hard_iron_ut, mag_ut, acc_g, opt->acc_offset_g, n, 8,
+                                                     &rr);
         if (r != CAL_OK && !separate) {
             return fail(out, r);
         }
@@ -190,9 +193,10 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
         float s = 0.0f;
         for (int i = 0; i < n; i++) {
             vec3f_t b = mat3f_mul_vec(&sol.w, vec3f_sub(mag_ut[i], sol.hard_iron_ut));
-            float nb = vec3f_norm(b), ng = vec3f_norm(acc_g[i]);
+            vec3f_t g = vec3f_sub(acc_g[i], opt->acc_offset_g);
+            float nb = vec3f_norm(b), ng = vec3f_norm(g);
             if (nb > 0.0f && ng > 0.0f) {
-                s += vec3f_dot(b, acc_g[i]) / (nb * ng);
+                s += vec3f_dot(b, g) / (nb * ng);
             }
         }
         sin_dip = s / (float)n;
@@ -228,8 +232,12 @@ enum cal_reason cal_space_solve(const struct ellipsoid_acc *acc, const vec3f_t *
      * the heading by about δ/cos(dip) (a tilt-axis error mixes the vertical field in). */
     float cos_dip = fmaxf(cosf(q->dip_deg * RAD_PER_DEG), 0.1f);
     float rot_term = rot_se_deg / cos_dip;
+    /* The accelerometer offset's error tilts the level frame: × tan(dip) in heading. */
+    float acc_term = (opt->acc_offset_std_err_g > 0.0f && isfinite(opt->acc_offset_std_err_g))
+                         ? DEG_PER_RAD * opt->acc_offset_std_err_g * sqrtf(fmaxf(1.0f - cos_dip * cos_dip, 0.0f)) / cos_dip
+                         : 0.0f;
     q->heading_error_max_deg = CAL_PREDICT_MAX_FACTOR * sqrtf(q->heading_error_deg * q->heading_error_deg +
-                                                              rot_term * rot_term);
+                                                              rot_term * rot_term + acc_term * acc_term);
 
     out->hard_iron_ut = sol.hard_iron_ut;
     out->soft_w = sol.w;

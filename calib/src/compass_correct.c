@@ -9,6 +9,7 @@ void compass_model_nominal(struct compass_model *m)
     factory_params_nominal(&m->factory);
     factory_extension_nominal(&m->factory_ext);
     onsite_params_identity(&m->onsite_sensor);
+    m->acc_offset_onsite_sensor_g = vec3f(0.0f, 0.0f, 0.0f);
     m->R_carrier_sensor = mat3f_identity();
     m->deviation = (struct deviation_params){0};
 }
@@ -34,8 +35,12 @@ static void correct_after_factory(const struct compass_model *m, vec3f_t mag_sen
     } else {
         out->mag_onsite_sensor_ut = out->mag_sensor_ut;
     }
+    /* The on-site accelerometer offset: after the factory stage, in the sensor frame. */
+    out->acc_onsite_sensor_g = ((valid & COMPASS_ACC_VALID) && calibrated)
+                                   ? vec3f_sub(out->acc_sensor_g, m->acc_offset_onsite_sensor_g)
+                                   : out->acc_sensor_g;
     out->mag_carrier_ut = mat3f_mul_vec(&m->R_carrier_sensor, out->mag_onsite_sensor_ut);
-    out->acc_carrier_g = mat3f_mul_vec(&m->R_carrier_sensor, out->acc_sensor_g);
+    out->acc_carrier_g = mat3f_mul_vec(&m->R_carrier_sensor, out->acc_onsite_sensor_g);
     attitude_compute(out->acc_carrier_g, out->mag_carrier_ut, &out->att);
     out->heading_mag_deg =
         calibrated ? cal_deviation_apply(&m->deviation, out->att.heading_deg) : out->att.heading_deg;

@@ -7,6 +7,7 @@
 #include "firmware/app_api.h"
 #include "firmware/app_boot.h"
 #include "firmware/factory_record_load.h"
+#include "firmware/onsite_record_load.h"
 
 /* The correction model follows the records: factory parameters, the active on-site
  * calibration, the mounting. A jump in any of them restarts the attitude estimator (it
@@ -61,7 +62,6 @@ int app_decl_known(const struct app *app)
 }
 
 /* Validity checks of each record type, as one signature. */
-static int onsite_ok(const void *r) { return onsite_record_valid(r); }
 static int config_ok(const void *r) { return config_valid(r); }
 
 /* Load a record into *dst only when it is present, of this format, and passes its own
@@ -70,7 +70,6 @@ static enum param_load_status load_checked(const struct hal *hal, enum param_are
                                            uint16_t version, void *dst, size_t len, int (*valid)(const void *))
 {
     union {
-        struct onsite_record o;
         struct config c;
     } scratch;
     if (len > sizeof scratch) {
@@ -92,8 +91,7 @@ void app_load_stores(struct app *app)
     onsite_record_none(&app->onsite);
     config_defaults(&app->cfg);
     app->factory_status = factory_record_load(app->hal, &app->factory); /* migrates version 1 */
-    app->onsite_status = load_checked(app->hal, PARAM_AREA_ONSITE, ONSITE_RECORD_KIND, ONSITE_RECORD_VERSION,
-                                      &app->onsite, sizeof app->onsite, onsite_ok);
+    app->onsite_status = onsite_record_load(app->hal, &app->onsite); /* migrates version 1 */
     app->cfg_status = load_checked(app->hal, PARAM_AREA_CONFIG, CONFIG_RECORD_KIND, CONFIG_RECORD_VERSION,
                                    &app->cfg, sizeof app->cfg, config_ok);
     if (app->cfg_status == PARAM_OLD_VERSION) {

@@ -27,6 +27,8 @@ void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expec
         cal_point_buffer_init(&s->points.sensor);
     }
     cal_rotation_acc_init(&s->rot_acc, s->expected_field_ut);
+    cal_acc_offset_init(&s->acc_offset_acc);
+    s->acc_offset.status = CAL_ACC_OFFSET_TOO_FEW;
     cal_quality_reset(&s->result.quality);
     s->next_progress_us = now_us + CAL_PROGRESS_PERIOD_US;
 }
@@ -143,6 +145,9 @@ static enum cal_event finish_capture(struct cal_session *s, const struct compass
             return CAL_EVENT_POINT_INVALID;
         }
         index = s->points.sensor.n - 1;
+        (void)cal_acc_offset_add(&s->acc_offset_acc, c->mean_acc_sensor_g);
+        s->point_acc_var_sum_g2 += (c->m2_acc_sensor.x + c->m2_acc_sensor.y + c->m2_acc_sensor.z) /
+                                   (3.0f * (float)(c->n - 1) * (float)c->n);
     }
     s->ref_heading_deg[index] = c->has_ref ? c->ref_heading_deg : NAN;
     /* The capture's own noise: the variance of its mean, per axis. */
@@ -307,6 +312,12 @@ static void fill_pending(struct cal_session *s, const struct compass_model *mode
     r->predicted_error_deg = cal_quality_reported_error_deg(q);
     r->rotation_observed = (uint8_t)(q->rotation_observed ? 1 : 0);
     r->level_only = (uint8_t)(q->level_only ? 1 : 0);
+    if (s->mode == ONSITE_SPACE_POINTS && s->acc_offset.status == CAL_ACC_OFFSET_ESTIMATED) {
+        r->acc_offset_g[0] = s->acc_offset.offset_g.x;
+        r->acc_offset_g[1] = s->acc_offset.offset_g.y;
+        r->acc_offset_g[2] = s->acc_offset.offset_g.z;
+        r->acc_offset_estimated = 1u;
+    }
     if (is_plane_mode(s->mode)) {
         session_plane_fill_pending(s);
     }
@@ -326,6 +337,13 @@ enum cal_reason cal_session_end(struct cal_session *s, const struct compass_mode
         opt.min_points = (s->mode == ONSITE_SPACE_POINTS) ? CAL_SPACE_POINTS_MIN : CAL_ROTATION_SAMPLES_MIN;
         if (s->mode == ONSITE_SPACE_POINTS && p->n > 0) {
             opt.point_noise_ut = sqrtf(s->point_var_sum_ut2 / (float)p->n);
+            /* The accelerometer's share first: its offset from the points' gravity
+             * (|g| = 1 g), used by the rotation step and stored with the result. */
+            cal_acc_offset_solve(&s->acc_offset_acc, sqrtf(s->point_acc_var_sum_g2 / (float)p->n), &s->acc_offset);
+            if (s->acc_offset.status == CAL_ACC_OFFSET_ESTIMATED) {
+                opt.acc_offset_g = s->acc_offset.offset_g;
+                opt.acc_offset_std_err_g = s->acc_offset.std_err_g;
+            }
         }
         if (s->mode == ONSITE_SPACE_ROTATION) {
             opt.rotation_acc = &s->rot_acc;

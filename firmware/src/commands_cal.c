@@ -8,6 +8,8 @@
  *                                     <ALL_ATTITUDES|HARD_IRON_ONLY|LEVEL_ONLY>
  *                                     or $PMCL,CAL,RESULT,FAIL,<reason>,<points>,<rms µT>,
  *                                     <coverage %>,<heading err deg>, then $PMCL,CAL,HINT,<advice>
+ *                                     SPACE_POINTS OK: then $PMCL,CAL,ACC,OK,<x mg>,<y mg>,<z mg>,
+ *                                     <1σ mg> or $PMCL,CAL,ACC,NONE,<why> (accelerometer offset)
  *   $PMCL,CAL,SAVE | ABORT | CLEAR  → $PMCL,ACK,CAL,<word>
  */
 #include <math.h>
@@ -31,6 +33,44 @@ static const struct {
 static void field_or_zero(struct reply *r, float v, float limit, int decimals)
 {
     reply_field_fixed(r, isfinite(v) ? fmaxf(0.0f, fminf(v, limit)) : 0.0f, decimals);
+}
+
+static const char *acc_offset_why(enum cal_acc_offset_status st)
+{
+    switch (st) {
+    case CAL_ACC_OFFSET_TOO_FEW:
+        return "TOO_FEW_POINTS";
+    case CAL_ACC_OFFSET_NARROW:
+        return "NARROW";
+    case CAL_ACC_OFFSET_UNCERTAIN:
+        return "UNCERTAIN";
+    default:
+        return "IMPLAUSIBLE";
+    }
+}
+
+/* The accelerometer's share (SPACE_POINTS, after an OK RESULT; its own sentence because the
+ * RESULT is already at 82 characters in the worst case): the offset estimated, in mg, with
+ * its 1-σ error, or why it was not. */
+static void cal_send_acc_offset(struct app *app)
+{
+    const struct cal_acc_offset_result *a = &app->cal.acc_offset;
+    struct reply r;
+    reply_begin(&r, "CAL");
+    reply_field(&r, "ACC");
+    if (a->status == CAL_ACC_OFFSET_ESTIMATED) {
+        reply_field(&r, "OK");
+        const float b[3] = {a->offset_g.x, a->offset_g.y, a->offset_g.z};
+        for (int i = 0; i < 3; i++) {
+            /* |b| ≤ 20 mg by the solve's own limit */
+            reply_field_fixed(&r, fmaxf(-99.999f, fminf(b[i] * 1000.0f, 99.999f)), 3);
+        }
+        field_or_zero(&r, a->std_err_g * 1000.0f, 9.999f, 3);
+    } else {
+        reply_field(&r, "NONE");
+        reply_field(&r, acc_offset_why(a->status));
+    }
+    reply_send(app, &r);
 }
 
 static void cal_send_result(struct app *app)
@@ -62,6 +102,9 @@ static void cal_send_result(struct app *app)
         field_or_zero(&r, cal_quality_reported_error_deg(q), 99.99f, 2);
     }
     reply_send(app, &r);
+    if (ok && s->mode == ONSITE_SPACE_POINTS) {
+        cal_send_acc_offset(app);
+    }
     if (!ok) {
         reply_begin(&r, "CAL");
         reply_field(&r, "HINT");

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "calib/cal_acc_offset.h"
 #include "calib/cal_deviation.h"
 
 void onsite_record_none(struct onsite_record *r)
@@ -36,7 +37,29 @@ static int is_none_record(const struct onsite_record *r)
             return 0;
         }
     }
-    return r->points == 0u && r->has_deviation == 0u && r->rotation_observed == 0u && r->level_only == 0u;
+    for (int i = 0; i < 3; i++) {
+        if (r->acc_offset_g[i] != 0.0f) {
+            return 0;
+        }
+    }
+    return r->points == 0u && r->has_deviation == 0u && r->rotation_observed == 0u && r->level_only == 0u &&
+           r->acc_offset_estimated == 0u;
+}
+
+/* The accelerometer offset: estimated only by SPACE_POINTS, within the solve's own limit,
+ * and zero when not estimated. */
+static int acc_offset_ok(const struct onsite_record *r)
+{
+    if (r->acc_offset_estimated > 1 || (r->acc_offset_estimated && r->mode != ONSITE_SPACE_POINTS)) {
+        return 0;
+    }
+    for (int i = 0; i < 3; i++) {
+        float b = r->acc_offset_g[i];
+        if (!(fabsf(b) <= CAL_ACC_OFFSET_MAX_G) || (!r->acc_offset_estimated && b != 0.0f)) {
+            return 0;
+        }
+    }
+    return 1;
 }
 
 /* Every field in range, and the fields consistent with the mode (what the session writes):
@@ -49,7 +72,7 @@ int onsite_record_valid(const struct onsite_record *r)
     if (r->mode == ONSITE_NONE) {
         return is_none_record(r); /* CAL,CLEAR stores exactly this */
     }
-    if (!onsite_params_valid(&r->params) || r->has_deviation > 1 || r->rotation_observed > 1 || r->level_only > 1) {
+    if (!onsite_params_valid(&r->params) || !acc_offset_ok(r) || r->has_deviation > 1 || r->rotation_observed > 1 || r->level_only > 1) {
         return 0;
     }
     for (int i = 0; i < 3; i++) {
@@ -83,5 +106,6 @@ void onsite_record_to_model(const struct onsite_record *r, struct compass_model 
 {
     const float *d = r->deviation_deg;
     model->onsite_sensor = r->params;
+    model->acc_offset_onsite_sensor_g = vec3f(r->acc_offset_g[0], r->acc_offset_g[1], r->acc_offset_g[2]);
     model->deviation = (struct deviation_params){d[0], d[1], d[2], d[3], d[4], r->has_deviation};
 }

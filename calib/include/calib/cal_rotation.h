@@ -54,6 +54,12 @@ enum cal_reason cal_rotation_solve(const mat3f_t *w, vec3f_t h, const vec3f_t *m
                                    const vec3f_t *acc, int n, int max_iter,
                                    struct cal_rotation_result *out);
 
+/* The same with gravity taken as acc[i] − acc_offset_g (the on-site accelerometer offset,
+ * cal_acc_offset.h); cal_rotation_solve is this with a zero offset. */
+enum cal_reason cal_rotation_solve_acc_offset(const mat3f_t *w, vec3f_t h, const vec3f_t *m, const vec3f_t *acc,
+                                              vec3f_t acc_offset_g, int n, int max_iter,
+                                              struct cal_rotation_result *out);
+
 /* Rotation matrix exp([w]x) of a rotation vector w (rad). O(1). */
 mat3f_t cal_rotation_from_vector(vec3f_t w_rad);
 

@@ -51,6 +51,11 @@ struct cal_space_options {
      * most CAL_ROTATION_MAX_RESIDUAL and a standard error of the weakest observed axis at
      * most CAL_ROTATION_MAX_STD_ERR_DEG; otherwise it is left unobserved (NOROT). */
     const struct cal_rotation_acc *rotation_acc;
+    /* On-site accelerometer offset (g, sensor frame, cal_acc_offset.h) subtracted from the
+     * points' gravity in the rotation step and the dip; zero when not estimated. Its 1-σ
+     * error (weakest axis, g) enters the reported heading error as tilt error × tan(dip). */
+    vec3f_t acc_offset_g;
+    float acc_offset_std_err_g;
 };
 
 /* Limits of a usable tilt for the rotation step (continuous modes). 0.03 ≈ 1.7° RMS of

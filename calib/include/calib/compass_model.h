@@ -10,7 +10,7 @@
  *
  * The chain:
  *   raw (sensor) → factory eqs. 4 / 5 (sensor) → on-site eq. 8, magnetometer (sensor)
- *   → mounting (carrier) → pitch, roll, tilt-compensated heading eqs. 1–3
+ *   and the on-site accelerometer offset (sensor) → mounting (carrier) → pitch, roll, tilt-compensated heading eqs. 1–3
  *   → heading deviation curve (PLANE_POINTS with references) → magnetic heading.
  */
 #ifndef CALIB_COMPASS_MODEL_H
@@ -26,6 +26,9 @@ struct compass_model {
     struct factory_params factory;        /* eqs. 4, 5: each sensor's own errors, sensor frame */
     struct factory_extension factory_ext; /* accelerometer → board alignment, temperature drift */
     struct onsite_params onsite_sensor;   /* eq. 8: the carrier's hard/soft iron, sensor frame */
+    vec3f_t acc_offset_onsite_sensor_g;   /* on-site accelerometer offset left after eq. 5
+                                             (SPACE_POINTS, cal_acc_offset.h): subtracted,
+                                             sensor frame; zero when not estimated */
     mat3f_t R_carrier_sensor;             /* mounting rotation, sensor → carrier */
     struct deviation_params deviation;    /* residual heading deviation (not valid: none) */
 };
@@ -44,6 +47,7 @@ struct compass_reading {
                                          calibration session fits */
     vec3f_t acc_sensor_g;             /* factory-corrected (eq. 5), sensor frame */
     vec3f_t mag_onsite_sensor_ut;     /* + on-site iron correction (eq. 8), sensor frame */
+    vec3f_t acc_onsite_sensor_g;      /* − on-site accelerometer offset, sensor frame */
     vec3f_t mag_carrier_ut;           /* fully corrected field, carrier frame */
     vec3f_t acc_carrier_g;            /* corrected gravity, carrier frame */
     struct attitude att;              /* eqs. 1–3 on the carrier vectors (heading before
@@ -71,7 +75,7 @@ void compass_correct_at(const struct compass_model *m, vec3f_t mag_raw_sensor_ut
 void compass_correct_from_sensor(const struct compass_model *m, vec3f_t mag_sensor_ut, vec3f_t acc_sensor_g,
                                  unsigned valid, struct compass_reading *out);
 
-/* The same without the on-site correction and the deviation curve: the attitude of what a
+/* The same without the on-site correction (iron and accelerometer offset) and the deviation curve: the attitude of what a
  * calibration session collects (it fits the uncorrected field). O(1). */
 void compass_correct_uncalibrated(const struct compass_model *m, vec3f_t mag_sensor_ut, vec3f_t acc_sensor_g,
                                   unsigned valid, struct compass_reading *out);

@@ -10,6 +10,7 @@
 
 #include <stdint.h>
 
+#include "calib/cal_acc_offset.h"
 #include "calib/cal_coverage.h"
 #include "calib/cal_deviation.h"
 #include "calib/cal_ellipse.h"
@@ -103,12 +104,16 @@ struct cal_session {
     struct cal_capture capture;
     float ref_heading_deg[CAL_POINT_BUFFER_MAX];
     float point_var_sum_ut2;     /* Σ over accepted captures of the per-axis variance of the mean */
+    /* SPACE_POINTS: moments of the points' gravity for the on-site accelerometer offset */
+    struct cal_acc_offset_acc acc_offset_acc;
+    float point_acc_var_sum_g2;  /* the same variance sum for the accelerometer */
     int ref_count;
     vec3f_t last_accepted_mag_sensor_ut;
     int have_last_accepted;
     uint64_t next_progress_us;
     /* result */
     struct cal_result result;
+    struct cal_acc_offset_result acc_offset; /* SPACE_POINTS: the accelerometer offset step */
     struct deviation_params deviation; /* PLANE_POINTS with references */
     struct cal_result plane_field_fit; /* PLANE_POINTS with references: the 2-D field fit */
     struct onsite_record pending;      /* what SAVE would store (valid when result OK) */

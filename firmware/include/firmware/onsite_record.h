@@ -28,10 +28,16 @@ struct onsite_record {
     uint8_t has_deviation;
     uint8_t rotation_observed;
     uint8_t level_only;            /* valid near level only (PLANE_* modes) */
+    /* version 2: the on-site accelerometer offset (SPACE_POINTS), subtracted from the
+     * factory-corrected accelerometer in the sensor frame; zero when not estimated */
+    float acc_offset_g[3];
+    uint8_t acc_offset_estimated;  /* 1: acc_offset_g was estimated on site */
 };
 
 #define ONSITE_RECORD_KIND 0x0C02u
-#define ONSITE_RECORD_VERSION 1u
+#define ONSITE_RECORD_VERSION 2u
+/* Version 1 is version 2 without the accelerometer offset (its first bytes, same layout). */
+#define ONSITE_RECORD_V1_BYTES 88u
 
 void onsite_record_none(struct onsite_record *r);
 int onsite_record_valid(const struct onsite_record *r);
