@@ -32,3 +32,6 @@ compass_firmware_test(test_power_cut_commands test_power_cut_commands.c)
 target_link_libraries(test_power_cut_commands PRIVATE compass_test_support)
 compass_firmware_test(test_sample_screen test_sample_screen.c)
 target_link_libraries(test_sample_screen PRIVATE compass_test_support)
+# Issue 10 part 5: the on-site accelerometer offset (estimate, correction stage, record v2).
+compass_firmware_test(test_onsite_acc_offset test_onsite_acc_offset.c)
+target_link_libraries(test_onsite_acc_offset PRIVATE compass_test_support)
