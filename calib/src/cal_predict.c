@@ -3,7 +3,6 @@
 #include <math.h>
 #include <string.h>
 
-#include "calib/attitude.h"
 #include "calib/linalg.h"
 #include "calib/angles.h"
 
@@ -89,23 +88,12 @@ static void corrected_gradient(const float *p, int sphere, vec3f_t m, vec3f_t *d
     }
 }
 
-/* d heading / d c (deg per µT) at corrected field c and gravity g, by central differences
- * of the heading itself (3 × 2 evaluations; the chain rule does the rest). */
-static vec3f_t heading_gradient(vec3f_t c, vec3f_t g, float step)
+/* Body frame = (Rz(ψ)·Ry(θ)·Rx(φ))ᵀ·NED: the explicit Ryᵀ then Rxᵀ of a level-frame
+ * vector (after Rzᵀ), shared by the test field and the heading gradient. */
+static vec3f_t level_to_body(vec3f_t n1, float cp, float sp, float cr, float sr)
 {
-    float out[3];
-    for (int k = 0; k < 3; k++) {
-        vec3f_t cp = c, cm = c;
-        float *pp = (k == 0) ? &cp.x : (k == 1) ? &cp.y : &cp.z;
-        float *pm = (k == 0) ? &cm.x : (k == 1) ? &cm.y : &cm.z;
-        *pp += step;
-        *pm -= step;
-        struct attitude ap, am;
-        attitude_compute(g, cp, &ap);
-        attitude_compute(g, cm, &am);
-        out[k] = angle_wrap_180(ap.heading_deg - am.heading_deg) / (2.0f * step);
-    }
-    return vec3f(out[0], out[1], out[2]);
+    vec3f_t n2 = vec3f(cp * n1.x - sp * n1.z, n1.y, sp * n1.x + cp * n1.z); /* Ryᵀ */
+    return vec3f(n2.x, cr * n2.y + sr * n2.z, -sr * n2.y + cr * n2.z);      /* Rxᵀ */
 }
 
 float cal_predict_space_heading_error_deg(const struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n,
@@ -130,11 +118,23 @@ float cal_predict_space_heading_error_deg(const struct ellipsoid_solution *sol, 
             }
         }
     }
+    return cal_predict_space_heading_error_from_normal_deg(sol, jtj, n, residual_rms_ut, dip_deg, sphere_model);
+}
+
+float cal_predict_space_heading_error_from_normal_deg(const struct ellipsoid_solution *sol, const float *jtj, int n,
+                                                      float residual_rms_ut, float dip_deg, int sphere_model)
+{
+    const int np = sphere_model ? 4 : 9;
+    if (n <= np || !isfinite(residual_rms_ut) || !isfinite(dip_deg)) {
+        return NAN;
+    }
+    float p[MAX_P];
+    params_of(sol, sphere_model, p);
     /* The covariance shape (JᵀJ)⁻¹ once, column by column (np Cholesky solves). */
     float cov[MAX_P * MAX_P];
     for (int c = 0; c < np; c++) {
         float a_copy[MAX_P * MAX_P], x[MAX_P];
-        memcpy(a_copy, jtj, sizeof a_copy);
+        memcpy(a_copy, jtj, sizeof(float) * (size_t)(np * np));
         memset(x, 0, sizeof x);
         x[c] = 1.0f;
         if (linalg_cholesky_solve(a_copy, x, np) != 0) {
@@ -154,6 +154,9 @@ float cal_predict_space_heading_error_deg(const struct ellipsoid_solution *sol, 
         return NAN;
     }
     const float f = sol->field_ut, cd = cosf(dip_deg * RAD_PER_DEG), sd = sinf(dip_deg * RAD_PER_DEG);
+    if (!(f * cd > 0.0f)) {
+        return NAN; /* no horizontal field: heading undefined */
+    }
     static const float tilts[3][2] = {{0.0f, 0.0f}, {45.0f, 0.0f}, {0.0f, 45.0f}};
     float var_sum = 0.0f;
     int count = 0;
@@ -164,14 +167,15 @@ float cal_predict_space_heading_error_deg(const struct ellipsoid_solution *sol, 
             float psi = (float)k * 30.0f * RAD_PER_DEG, cy = cosf(psi), sy = sinf(psi);
             /* Body = (Rz(ψ)·Ry(θ)·Rx(φ))ᵀ·NED for the field (f cd, 0, f sd) and gravity. */
             vec3f_t n1 = vec3f(cy * f * cd, -sy * f * cd, f * sd);             /* Rzᵀ */
-            vec3f_t n2 = vec3f(cp * n1.x - sp * n1.z, n1.y, sp * n1.x + cp * n1.z); /* Ryᵀ */
-            vec3f_t b = vec3f(n2.x, cr * n2.y + sr * n2.z, -sr * n2.y + cr * n2.z); /* Rxᵀ */
-            vec3f_t g = vec3f(-sp, cp * sr, cp * cr);
+            vec3f_t b = level_to_body(n1, cp, sp, cr, sr);
             vec3f_t m = vec3f_add(mat3f_mul_vec(&winv, b), sol->hard_iron_ut);
-            /* Heading gradient: d heading/d c (numerical) times d c/d p (analytic). */
+            /* Heading gradient, analytic: in the level frame the field is (H cos ψ, −H sin ψ,
+             * Z) and ψ = atan2(−y, x), so d ψ/d h = −(sin ψ, cos ψ, 0)/H; in the body frame
+             * the same rotation as the field. Times d c/d p (analytic). */
             vec3f_t dc[MAX_P];
             corrected_gradient(p, sphere_model, m, dc);
-            vec3f_t dpsi = heading_gradient(b, g, 1e-3f * f);
+            const float k_deg = DEG_PER_RAD / (f * cd);
+            vec3f_t dpsi = level_to_body(vec3f(-sy * k_deg, -cy * k_deg, 0.0f), cp, sp, cr, sr);
             float grad[MAX_P] = {0}; /* only np entries are set; the copy below reads all */
             for (int a = 0; a < np; a++) {
                 grad[a] = vec3f_dot(dpsi, dc[a]);

@@ -8,7 +8,7 @@
 #include <math.h>
 #include <string.h>
 
-#define N_TERMS CAL_ROTATION_ACC_TERMS
+#define N_TERMS CAL_ROTATION_ACC_TERMS_STATIC /* the most columns */
 #define MAX_ITER 10
 
 void cal_rotation_acc_init(struct cal_rotation_acc *acc, float field_scale_ut)
@@ -16,6 +16,14 @@ void cal_rotation_acc_init(struct cal_rotation_acc *acc, float field_scale_ut)
     memset(acc, 0, sizeof *acc);
     acc->scale_ut = (field_scale_ut > 1.0f && field_scale_ut < ELLIPSOID_MAX_SAMPLE_UT) ? field_scale_ut
                                                                                        : ELLIPSOID_DEFAULT_SCALE_UT;
+    acc->terms = CAL_ROTATION_ACC_TERMS;
+}
+
+void cal_rotation_acc_init_static(struct cal_rotation_acc *acc, float field_scale_ut)
+{
+    cal_rotation_acc_init(acc, field_scale_ut);
+    acc->terms = CAL_ROTATION_ACC_TERMS_STATIC;
+    acc->static_points = 1;
 }
 
 enum cal_reason cal_rotation_acc_add(struct cal_rotation_acc *acc, vec3f_t mag_ut, vec3f_t acc_g)
@@ -34,7 +42,7 @@ enum cal_reason cal_rotation_acc_add(struct cal_rotation_acc *acc, vec3f_t mag_u
         acc->centre_set = 1;
     }
     vec3f_t u = vec3f_scale(vec3f_sub(mag_ut, acc->centre_ut), 1.0f / acc->scale_ut);
-    vec3f_t g = vec3f_scale(acc_g, 1.0f / na);
+    vec3f_t g = acc->static_points ? acc_g : vec3f_scale(acc_g, 1.0f / na);
     const float gv[3] = {g.x, g.y, g.z}, uv[3] = {u.x, u.y, u.z};
     float z[N_TERMS];
     for (int j = 0; j < 3; j++) {
@@ -42,19 +50,21 @@ enum cal_reason cal_rotation_acc_add(struct cal_rotation_acc *acc, vec3f_t mag_u
             z[3 * j + k] = gv[j] * uv[k];
         }
         z[9 + j] = gv[j];
+        z[12 + j] = uv[j];
     }
+    const int nt = acc->terms;
     /* Welford: scatter grows by ((n−1)/n)·d·dᵀ, d = z − previous mean. */
     acc->count++;
     float n = (float)acc->count;
     float row[N_TERMS];
     float f = sqrtf((n - 1.0f) / n);
-    for (int t = 0; t < N_TERMS; t++) {
+    for (int t = 0; t < nt; t++) {
         float d = z[t] - acc->mean[t];
         row[t] = f * d;
         acc->mean[t] += d / n;
     }
     if (acc->count > 1) {
-        linalg_qr_add_row(acc->r, N_TERMS, row);
+        linalg_qr_add_row(acc->r, nt, row);
     }
     float dev = na - 1.0f;
     acc->dev_sum += dev;
@@ -71,38 +81,44 @@ enum cal_reason cal_rotation_acc_add(struct cal_rotation_acc *acc, vec3f_t mag_u
     return CAL_OK;
 }
 
-/* w(X): the coefficients of z in gᵀ·X·W·(m − h)/M. */
-static void coefficients(const struct cal_rotation_acc *acc, const mat3f_t *x, const mat3f_t *w, vec3f_t h,
-                         float field_ut, float *coef)
+/* w(X): the coefficients of z in (g − b)ᵀ·X·W·(m − h)/M, and its constant part (−bᵀ·X·W·
+ * (c0 − h)/M, which centring removes but the dip keeps). The u columns carry
+ * −(s0/M)·(XW)ᵀb; without them (continuous accumulators) b is zero. */
+static float coefficients(const struct cal_rotation_acc *acc, const mat3f_t *x, const mat3f_t *w, vec3f_t h,
+                          float field_ut, vec3f_t b, float *coef)
 {
     mat3f_t xw = mat3f_mul(x, w);
     vec3f_t k = mat3f_mul_vec(&xw, vec3f_sub(acc->centre_ut, h));
     const float kv[3] = {k.x, k.y, k.z};
     float s0 = acc->scale_ut / field_ut;
+    vec3f_t xwb = mat3f_tmul_vec(&xw, b);
+    const float bv[3] = {xwb.x, xwb.y, xwb.z};
     for (int j = 0; j < 3; j++) {
         for (int c = 0; c < 3; c++) {
             coef[3 * j + c] = s0 * xw.m[j][c];
         }
         coef[9 + j] = kv[j] / field_ut;
+        coef[12 + j] = -s0 * bv[j];
     }
+    return -vec3f_dot(b, k) / field_ut;
 }
 
-/* T·coef (T the packed upper triangle). */
-static void tri_mul(const float *r, const float *coef, float *out)
+/* T·coef (T the packed upper triangle of nt columns; out[nt..] zero). */
+static void tri_mul(const float *r, int nt, const float *coef, float *out)
 {
     for (int i = 0; i < N_TERMS; i++) {
         float s = 0.0f;
-        for (int j = i; j < N_TERMS; j++) {
-            s += r[linalg_tri_index(N_TERMS, i, j)] * coef[j];
+        for (int j = i; j < nt && i < nt; j++) {
+            s += r[linalg_tri_index(nt, i, j)] * coef[j];
         }
         out[i] = s;
     }
 }
 
-static float dotn(const float *a, const float *b)
+static float dotn(const float *a, const float *b, int nt)
 {
     float s = 0.0f;
-    for (int i = 0; i < N_TERMS; i++) {
+    for (int i = 0; i < nt; i++) {
         s += a[i] * b[i];
     }
     return s;
@@ -111,34 +127,43 @@ static float dotn(const float *a, const float *b)
 /* Residual vector e = T·w(R) and Jacobian columns T·w(R·[e_k]×); 3×3 normal matrix of
  * the angles normalised by n·cos², its gradient, and Σ r². */
 static float normal_equations(const struct cal_rotation_acc *acc, const mat3f_t *rot, const mat3f_t *w, vec3f_t h,
-                              float field_ut, float norm, float *nm, float *grad)
+                              float field_ut, vec3f_t b, float norm, float *nm, float *grad)
 {
+    const int nt = acc->terms;
     float coef[N_TERMS], e[N_TERMS], jc[3][N_TERMS];
-    coefficients(acc, rot, w, h, field_ut, coef);
-    tri_mul(acc->r, coef, e);
+    (void)coefficients(acc, rot, w, h, field_ut, b, coef);
+    tri_mul(acc->r, nt, coef, e);
     for (int k = 0; k < 3; k++) {
         mat3f_t gk = {{{0}}};
         /* [e_k]×: the derivative of R·exp([δ]×) along δ_k at δ = 0 is R·[e_k]×. */
-        int a = (k + 1) % 3, b = (k + 2) % 3;
-        gk.m[a][b] = -1.0f;
-        gk.m[b][a] = 1.0f;
+        int ia = (k + 1) % 3, ib = (k + 2) % 3;
+        gk.m[ia][ib] = -1.0f;
+        gk.m[ib][ia] = 1.0f;
         mat3f_t rg = mat3f_mul(rot, &gk);
         float ck[N_TERMS];
-        coefficients(acc, &rg, w, h, field_ut, ck);
-        tri_mul(acc->r, ck, jc[k]);
+        (void)coefficients(acc, &rg, w, h, field_ut, b, ck);
+        tri_mul(acc->r, nt, ck, jc[k]);
     }
     for (int a = 0; a < 3; a++) {
-        grad[a] = dotn(jc[a], e) / norm;
-        for (int b = 0; b < 3; b++) {
-            nm[3 * a + b] = dotn(jc[a], jc[b]) / norm;
+        grad[a] = dotn(jc[a], e, nt) / norm;
+        for (int c = 0; c < 3; c++) {
+            nm[3 * a + c] = dotn(jc[a], jc[c], nt) / norm;
         }
     }
-    return dotn(e, e);
+    return dotn(e, e, nt);
 }
 
 enum cal_reason cal_rotation_acc_solve(const struct cal_rotation_acc *acc, const mat3f_t *w, vec3f_t h,
                                        float field_ut, int max_iter, struct cal_rotation_result *out,
                                        float *std_err_deg)
+{
+    return cal_rotation_acc_solve_acc_offset(acc, w, h, field_ut, vec3f(0.0f, 0.0f, 0.0f), max_iter, out,
+                                             std_err_deg);
+}
+
+enum cal_reason cal_rotation_acc_solve_acc_offset(const struct cal_rotation_acc *acc, const mat3f_t *w, vec3f_t h,
+                                                  float field_ut, vec3f_t b, int max_iter,
+                                                  struct cal_rotation_result *out, float *std_err_deg)
 {
     out->r = mat3f_identity();
     out->sin_dip = NAN;
@@ -151,24 +176,25 @@ enum cal_reason cal_rotation_acc_solve(const struct cal_rotation_acc *acc, const
     if (std_err_deg) {
         *std_err_deg = INFINITY;
     }
-    if (acc->count < N_TERMS) {
+    if (acc->count < CAL_ROTATION_ACC_TERMS) {
         return CAL_FAIL_TOO_FEW_POINTS;
     }
-    if (!(field_ut > 0.0f) || !isfinite(field_ut)) {
+    if (!(field_ut > 0.0f) || !isfinite(field_ut) || !vec3f_is_finite(b) ||
+        (!acc->static_points && (b.x != 0.0f || b.y != 0.0f || b.z != 0.0f))) {
         return CAL_FAIL_INVALID_INPUT;
     }
+    const int nt = acc->terms;
     if (max_iter > MAX_ITER) {
         max_iter = MAX_ITER;
     }
     mat3f_t rot = mat3f_identity();
     float coef[N_TERMS];
-    coefficients(acc, &rot, w, h, field_ut, coef);
-    float s = dotn(coef, acc->mean);
+    float s = coefficients(acc, &rot, w, h, field_ut, b, coef) + dotn(coef, acc->mean, nt);
     float cos2 = fmaxf(1.0f - s * s, 1e-4f);
     float n = (float)acc->count;
     float nm[9], grad[3], vec[9], eig[3];
     for (int it = 0; it < max_iter; it++) {
-        normal_equations(acc, &rot, w, h, field_ut, n * cos2, nm, grad);
+        normal_equations(acc, &rot, w, h, field_ut, b, n * cos2, nm, grad);
         if (linalg_sym_eigen(nm, vec, eig, 3) != 0) {
             return CAL_FAIL_NUMERICAL;
         }
@@ -186,14 +212,13 @@ enum cal_reason cal_rotation_acc_solve(const struct cal_rotation_acc *acc, const
         }
         mat3f_t dr = cal_rotation_from_vector(delta);
         rot = mat3f_mul(&rot, &dr);
-        coefficients(acc, &rot, w, h, field_ut, coef);
-        s = dotn(coef, acc->mean);
+        s = coefficients(acc, &rot, w, h, field_ut, b, coef) + dotn(coef, acc->mean, nt);
         cos2 = fmaxf(1.0f - s * s, 1e-4f);
         if (vec3f_norm(delta) < 1e-7f) {
             break;
         }
     }
-    float ss = normal_equations(acc, &rot, w, h, field_ut, n * cos2, nm, grad);
+    float ss = normal_equations(acc, &rot, w, h, field_ut, b, n * cos2, nm, grad);
     if (linalg_sym_eigen(nm, vec, eig, 3) != 0 || !isfinite(ss)) {
         return CAL_FAIL_NUMERICAL;
     }
@@ -203,6 +228,8 @@ enum cal_reason cal_rotation_acc_solve(const struct cal_rotation_acc *acc, const
         return CAL_FAIL_NUMERICAL;
     }
     float rms = sqrtf(fmaxf(ss, 0.0f) / n);
+    /* Four unknowns (three angles and the dip) absorbed by the fit: matters for points. */
+    float rms_unbiased = rms * sqrtf(n / fmaxf(n - 4.0f, 1.0f));
     if (std_err_deg) {
         /* Var(δ) = σ²·(JᵀJ)⁻¹; the normalised information along the weakest observed axis. */
         float info = INFINITY;
@@ -223,7 +250,7 @@ enum cal_reason cal_rotation_acc_solve(const struct cal_rotation_acc *acc, const
                 n_eff = n * var / lr_var;
             }
         }
-        *std_err_deg = (observed > 0) ? DEG_PER_RAD * rms / sqrtf(n_eff * cos2 * info) : INFINITY;
+        *std_err_deg = (observed > 0) ? DEG_PER_RAD * rms_unbiased / sqrtf(n_eff * cos2 * info) : INFINITY;
     }
     out->r = rot;
     out->sin_dip = s;

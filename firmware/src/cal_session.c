@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "calib/attitude.h"
+#include "calib/cal_space_moments.h"
 #include "firmware/cal_session_plane.h"
 #include "calib/angles.h"
 
@@ -16,18 +17,24 @@ void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expec
     s->mode = mode;
     s->expected_field_ut = (expected_field_ut > 0.0f) ? expected_field_ut : 0.0f;
     s->expected_dip_deg = expected_dip_deg;
-    ellipsoid_acc_init(&s->acc, s->expected_field_ut);
-    ellipse_acc_init(&s->plane_acc, s->expected_field_ut);
-    cal_circle_tracker_init(&s->tracker);
-    if (mode == ONSITE_PLANE_CIRCLE) {
-        cal_point_buffer_init_planar(&s->points.carrier);
-    } else if (mode == ONSITE_PLANE_POINTS) {
-        cal_point_buffer_init(&s->points.carrier);
+    if (mode == ONSITE_PLANE_CIRCLE || mode == ONSITE_PLANE_POINTS) {
+        ellipse_acc_init(&s->plane_acc, s->expected_field_ut);
+        cal_circle_tracker_init(&s->tracker);
+        if (mode == ONSITE_PLANE_CIRCLE) {
+            cal_point_buffer_init_planar(&s->points.carrier);
+        } else {
+            cal_point_buffer_init(&s->points.carrier);
+        }
     } else {
-        cal_point_buffer_init(&s->points.sensor);
+        ellipsoid_acc_init(&s->acc, s->expected_field_ut);
+        if (mode == ONSITE_SPACE_POINTS) {
+            cal_rotation_acc_init_static(&s->rot_acc, s->expected_field_ut);
+        } else {
+            cal_rotation_acc_init(&s->rot_acc, s->expected_field_ut);
+        }
+        cal_acc_offset_init(&s->acc_offset_acc);
+        cal_direction_cells_init(&s->cells);
     }
-    cal_rotation_acc_init(&s->rot_acc, s->expected_field_ut);
-    cal_acc_offset_init(&s->acc_offset_acc);
     s->acc_offset.status = CAL_ACC_OFFSET_TOO_FEW;
     cal_quality_reset(&s->result.quality);
     s->next_progress_us = now_us + CAL_PROGRESS_PERIOD_US;
@@ -46,10 +53,10 @@ void cal_session_close(struct cal_session *s)
 
 static int is_plane_mode(enum onsite_mode m) { return m == ONSITE_PLANE_CIRCLE || m == ONSITE_PLANE_POINTS; }
 
-/* The retained points, whatever their frame (for counts). */
-static const struct cal_point_buffer *retained(const struct cal_session *s)
+/* Points taken so far: plane modes keep them, space modes count them in the accumulator. */
+static int points_taken(const struct cal_session *s)
 {
-    return is_plane_mode(s->mode) ? &s->points.carrier : &s->points.sensor;
+    return is_plane_mode(s->mode) ? s->points.carrier.n : s->acc.count;
 }
 
 static int is_point_mode(enum onsite_mode m) { return m == ONSITE_SPACE_POINTS || m == ONSITE_PLANE_POINTS; }
@@ -57,7 +64,7 @@ static int is_point_mode(enum onsite_mode m) { return m == ONSITE_SPACE_POINTS |
 int cal_session_point(struct cal_session *s, int has_ref, float ref_heading_deg, uint64_t now_us)
 {
     if (s->state != CAL_SESSION_COLLECTING || !is_point_mode(s->mode) || s->capture.active ||
-        retained(s)->n >= CAL_POINT_BUFFER_MAX) {
+        (is_plane_mode(s->mode) && s->points.carrier.n >= CAL_POINT_BUFFER_MAX)) {
         return CAL_FAIL_INVALID_INPUT;
     }
     memset(&s->capture, 0, sizeof s->capture);
@@ -129,7 +136,6 @@ static enum cal_event finish_capture(struct cal_session *s, const struct compass
             return CAL_EVENT_POINT_MOVED;
         }
     }
-    int index;
     if (s->mode == ONSITE_PLANE_POINTS) {
         /* Plane points live in the carrier frame, where "level" is defined. */
         struct compass_reading u;
@@ -138,18 +144,18 @@ static enum cal_event finish_capture(struct cal_session *s, const struct compass
         if (cal_point_buffer_append(&s->points.carrier, u.mag_carrier_ut, u.acc_carrier_g) != 0) {
             return CAL_EVENT_POINT_INVALID;
         }
-        index = s->points.carrier.n - 1;
+        s->ref_heading_deg[s->points.carrier.n - 1] = c->has_ref ? c->ref_heading_deg : NAN;
     } else {
-        if (ellipsoid_acc_add(&s->acc, c->mean_mag_sensor_ut) != CAL_OK ||
-            cal_point_buffer_append(&s->points.sensor, c->mean_mag_sensor_ut, c->mean_acc_sensor_g) != 0) {
+        /* SPACE_POINTS: the point goes into the moments and is not kept. */
+        if (ellipsoid_acc_add(&s->acc, c->mean_mag_sensor_ut) != CAL_OK) {
             return CAL_EVENT_POINT_INVALID;
         }
-        index = s->points.sensor.n - 1;
+        (void)cal_rotation_acc_add(&s->rot_acc, c->mean_mag_sensor_ut, c->mean_acc_sensor_g);
         (void)cal_acc_offset_add(&s->acc_offset_acc, c->mean_acc_sensor_g);
+        cal_direction_cells_add(&s->cells, c->mean_mag_sensor_ut, 0.0f);
         s->point_acc_var_sum_g2 += (c->m2_acc_sensor.x + c->m2_acc_sensor.y + c->m2_acc_sensor.z) /
                                    (3.0f * (float)(c->n - 1) * (float)c->n);
     }
-    s->ref_heading_deg[index] = c->has_ref ? c->ref_heading_deg : NAN;
     /* The capture's own noise: the variance of its mean, per axis. */
     s->point_var_sum_ut2 += (c->m2_mag_sensor.x + c->m2_mag_sensor.y + c->m2_mag_sensor.z) /
                             (3.0f * (float)(c->n - 1) * (float)c->n);
@@ -165,14 +171,14 @@ static void rotation_sample(struct cal_session *s, uint64_t t_us, vec3f_t mag_se
     float scale = (s->expected_field_ut > 0.0f) ? s->expected_field_ut : field;
     float min_step_ut = CAL_ROTATION_MIN_STEP_FRAC * scale;
 
-    /* Every sample that moved far enough feeds the ellipsoid and is offered as a retained
-     * point (the magnetometer does not care about linear acceleration). */
+    /* Every sample that moved far enough feeds the ellipsoid and the coverage cells (the
+     * magnetometer does not care about linear acceleration). */
     if (!s->have_last_accepted ||
         vec3f_norm(vec3f_sub(mag_sensor_ut, s->last_accepted_mag_sensor_ut)) >= min_step_ut) {
         if (ellipsoid_acc_add(&s->acc, mag_sensor_ut) == CAL_OK) {
             s->last_accepted_mag_sensor_ut = mag_sensor_ut;
             s->have_last_accepted = 1;
-            cal_point_buffer_offer(&s->points.sensor, mag_sensor_ut, acc_sensor_g, min_step_ut);
+            cal_direction_cells_add(&s->cells, mag_sensor_ut, CAL_CELLS_RECENTRE_FRAC * scale);
         }
     }
 
@@ -224,10 +230,7 @@ enum cal_event cal_session_sample(struct cal_session *s, uint64_t t_us, const st
 
 int cal_session_points(const struct cal_session *s)
 {
-    if (s->mode == ONSITE_SPACE_ROTATION) {
-        return s->acc.count;
-    }
-    return retained(s)->n;
+    return points_taken(s);
 }
 
 float cal_session_coverage_pct(const struct cal_session *s)
@@ -239,49 +242,30 @@ float cal_session_coverage_pct(const struct cal_session *s)
         return fminf(100.0f, 100.0f * (float)s->points.carrier.n / (float)CAL_PLANE_POINTS_FULL);
     }
     /* Field directions about the centre of what was seen, in 24 equal-area cells. */
-    const struct cal_point_buffer *p = &s->points.sensor;
-    vec3f_t dirs[CAL_POINT_BUFFER_MAX];
-    vec3f_t lo = p->mag_ut[0], hi = lo;
-    for (int i = 1; i < p->n; i++) {
-        vec3f_t m = p->mag_ut[i];
-        lo = vec3f(fminf(lo.x, m.x), fminf(lo.y, m.y), fminf(lo.z, m.z));
-        hi = vec3f(fmaxf(hi.x, m.x), fmaxf(hi.y, m.y), fmaxf(hi.z, m.z));
-    }
-    vec3f_t centre = vec3f_scale(vec3f_add(lo, hi), 0.5f);
-    for (int i = 0; i < p->n; i++) {
-        dirs[i] = vec3f_sub(p->mag_ut[i], centre);
-    }
-    return cal_sphere_coverage_pct(dirs, p->n);
+    return cal_direction_cells_pct(&s->cells);
 }
 
-/* Retained point i as a factory-corrected sensor-frame pair, whatever frame the mode keeps
- * it in (plane points are carrier-frame: v_sensor = Rᵀ·v_carrier). */
-static void retained_point_sensor(const struct cal_session *s, const struct compass_model *model, int i,
-                                  vec3f_t *mag_sensor_ut, vec3f_t *acc_sensor_g)
-{
-    if (is_plane_mode(s->mode)) {
-        *mag_sensor_ut = mat3f_tmul_vec(&model->R_carrier_sensor, s->points.carrier.mag_ut[i]);
-        *acc_sensor_g = mat3f_tmul_vec(&model->R_carrier_sensor, s->points.carrier.acc_g[i]);
-    } else {
-        *mag_sensor_ut = s->points.sensor.mag_ut[i];
-        *acc_sensor_g = s->points.sensor.acc_g[i];
-    }
-}
-
-/* The disturbance reference of the pending record: the corrected field magnitude and dip
- * of the retained points, each taken through the model the pending record would make (so
- * it is what the main loop will see after SAVE). Space modes keep the solve's field and,
- * when the rotation recovery fitted one, its dip. */
+/* The disturbance reference of the pending record. Plane modes: the corrected field
+ * magnitude and dip of the retained points, each taken through the model the pending record
+ * would make (so it is what the main loop will see after SAVE; the points are carrier-frame:
+ * v_sensor = Rᵀ·v_carrier). Space modes: the solve's field and dip (the rotation step's,
+ * or its start with R = I), in the corrected frame by construction. */
 static void fill_disturbance_reference(struct cal_session *s, const struct compass_model *model)
 {
     struct onsite_record *r = &s->pending;
+    const struct cal_quality *q = &s->result.quality;
+    if (!is_plane_mode(s->mode)) {
+        r->field_ut = q->field_ut;
+        r->dip_deg = isfinite(q->dip_deg) ? q->dip_deg : 0.0f;
+        return;
+    }
     struct compass_model pending_model = *model;
     onsite_record_to_model(r, &pending_model);
     float field_sum = 0.0f, dip_sum = 0.0f;
     int n = 0;
-    for (int i = 0; i < retained(s)->n; i++) {
-        vec3f_t mag_sensor_ut, acc_sensor_g;
-        retained_point_sensor(s, model, i, &mag_sensor_ut, &acc_sensor_g);
+    for (int i = 0; i < s->points.carrier.n; i++) {
+        vec3f_t mag_sensor_ut = mat3f_tmul_vec(&model->R_carrier_sensor, s->points.carrier.mag_ut[i]);
+        vec3f_t acc_sensor_g = mat3f_tmul_vec(&model->R_carrier_sensor, s->points.carrier.acc_g[i]);
         struct compass_reading c;
         compass_correct_from_sensor(&pending_model, mag_sensor_ut, acc_sensor_g,
                                     COMPASS_MAG_VALID | COMPASS_ACC_VALID, &c);
@@ -291,14 +275,8 @@ static void fill_disturbance_reference(struct cal_session *s, const struct compa
             n++;
         }
     }
-    const struct cal_quality *q = &s->result.quality;
-    if (is_plane_mode(s->mode)) {
-        r->field_ut = n ? field_sum / (float)n : 0.0f;
-        r->dip_deg = n ? dip_sum / (float)n : 0.0f;
-    } else {
-        r->field_ut = q->field_ut;
-        r->dip_deg = isfinite(q->dip_deg) ? q->dip_deg : (n ? dip_sum / (float)n : 0.0f);
-    }
+    r->field_ut = n ? field_sum / (float)n : 0.0f;
+    r->dip_deg = n ? dip_sum / (float)n : 0.0f;
 }
 
 static void fill_pending(struct cal_session *s, const struct compass_model *model)
@@ -330,25 +308,24 @@ enum cal_reason cal_session_end(struct cal_session *s, const struct compass_mode
     s->state = CAL_SESSION_SOLVED;
     enum cal_reason why;
     if (s->mode == ONSITE_SPACE_POINTS || s->mode == ONSITE_SPACE_ROTATION) {
-        const struct cal_point_buffer *p = &s->points.sensor;
+        /* The solve, step by step, from the accumulators alone (no retained points). */
         struct cal_space_options opt;
         cal_space_options_default(&opt);
         opt.expected_field_ut = s->expected_field_ut;
         opt.min_points = (s->mode == ONSITE_SPACE_POINTS) ? CAL_SPACE_POINTS_MIN : CAL_ROTATION_SAMPLES_MIN;
-        if (s->mode == ONSITE_SPACE_POINTS && p->n > 0) {
-            opt.point_noise_ut = sqrtf(s->point_var_sum_ut2 / (float)p->n);
-            /* The accelerometer's share first: its offset from the points' gravity
+        const int n = s->acc.count;
+        if (s->mode == ONSITE_SPACE_POINTS && n > 0) {
+            opt.point_noise_ut = sqrtf(s->point_var_sum_ut2 / (float)n);
+            /* 1. The accelerometer's share first: its offset from the points' gravity
              * (|g| = 1 g), used by the rotation step and stored with the result. */
-            cal_acc_offset_solve(&s->acc_offset_acc, sqrtf(s->point_acc_var_sum_g2 / (float)p->n), &s->acc_offset);
+            cal_acc_offset_solve(&s->acc_offset_acc, sqrtf(s->point_acc_var_sum_g2 / (float)n), &s->acc_offset);
             if (s->acc_offset.status == CAL_ACC_OFFSET_ESTIMATED) {
                 opt.acc_offset_g = s->acc_offset.offset_g;
                 opt.acc_offset_std_err_g = s->acc_offset.std_err_g;
             }
         }
-        if (s->mode == ONSITE_SPACE_ROTATION) {
-            opt.rotation_acc = &s->rot_acc;
-        }
-        why = cal_space_solve(&s->acc, p->mag_ut, p->acc_g, p->n, &opt, &s->result);
+        /* 2. Ellipsoid / sphere, refinement, rotation, prediction, eq. 8. */
+        why = cal_space_solve_moments(&s->acc, &s->rot_acc, &opt, cal_direction_cells_pct(&s->cells), &s->result);
     } else {
         why = session_plane_solve(s, model);
     }

@@ -25,4 +25,10 @@
 float cal_predict_space_heading_error_deg(const struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n,
                                     float residual_rms_ut, float dip_deg, int sphere_model);
 
+/* The same from the fit's normal matrix JᵀJ (np × np row-major, np = 4 sphere / 9 full,
+ * the parameters of ellipsoid_moments.h) of n samples: the points-free form
+ * (ellipsoid_moments_normal). */
+float cal_predict_space_heading_error_from_normal_deg(const struct ellipsoid_solution *sol, const float *jtj, int n,
+                                                      float residual_rms_ut, float dip_deg, int sphere_model);
+
 #endif /* CALIB_CAL_PREDICT_H */

@@ -25,15 +25,21 @@
 #include "calib/vec3.h"
 
 #define CAL_ROTATION_ACC_TERMS 12
-#define CAL_ROTATION_ACC_PACKED (CAL_ROTATION_ACC_TERMS * (CAL_ROTATION_ACC_TERMS + 1) / 2)
+/* Static points (SPACE_POINTS): z also carries u (3 more columns), so that an accelerometer
+ * offset b known only at the solve can be taken out: (a − b)ᵀ·X·W·(m − h) differs from
+ * aᵀ·X·W·(m − h) by a term linear in u and a constant. */
+#define CAL_ROTATION_ACC_TERMS_STATIC 15
+#define CAL_ROTATION_ACC_PACKED (CAL_ROTATION_ACC_TERMS_STATIC * (CAL_ROTATION_ACC_TERMS_STATIC + 1) / 2)
 /* A sample with ||a| − 1 g| beyond this is a jolt, not gravity. */
 #define CAL_ROTATION_ACC_GATE_G 0.05f
 /* Batch length for the long-run variance (1 s at 50 Hz). */
 #define CAL_ROTATION_ACC_BATCH 50
 
 struct cal_rotation_acc {
-    float r[CAL_ROTATION_ACC_PACKED]; /* packed triangle, RᵀR = scatter of z */
-    float mean[CAL_ROTATION_ACC_TERMS];
+    float r[CAL_ROTATION_ACC_PACKED]; /* packed triangle (terms columns), RᵀR = scatter of z */
+    float mean[CAL_ROTATION_ACC_TERMS_STATIC];
+    int terms;                       /* 12, or 15 for static points */
+    int static_points;               /* 1: a is a static mean, used as it is (not normalised) */
     vec3f_t centre_ut;               /* c0: the first sample unless set */
     float scale_ut;                  /* s0 */
     int count;                       /* samples folded in */
@@ -54,6 +60,10 @@ struct cal_rotation_acc {
 /* Empty accumulator; field_scale_ut <= 0: ELLIPSOID_DEFAULT_SCALE_UT. O(1). */
 void cal_rotation_acc_init(struct cal_rotation_acc *acc, float field_scale_ut);
 
+/* Empty accumulator for static points (SPACE_POINTS means: one sample per point): gravity
+ * is not normalised (a static mean is 1 g long, after the offset), and u is carried so
+ * that cal_rotation_acc_solve_acc_offset can remove an accelerometer offset. O(1). */
+void cal_rotation_acc_init_static(struct cal_rotation_acc *acc, float field_scale_ut);
 /* Fold one sample (factory-corrected mag µT, accelerometer g, same instant). O(12²)
  * flops, 12 square roots. Returns CAL_OK (folded or skipped by the gate), or
  * CAL_FAIL_INVALID_INPUT (non-finite or zero vector; unchanged). */
@@ -71,4 +81,10 @@ enum cal_reason cal_rotation_acc_solve(const struct cal_rotation_acc *acc, const
                                        float field_ut, int max_iter, struct cal_rotation_result *out,
                                        float *std_err_deg);
 
+/* The same with gravity a − acc_offset_g (static accumulators only; a continuous one
+ * requires a zero offset: INVALID_INPUT otherwise). The standard error carries the
+ * residual's degrees of freedom (n/(n − 4): 4 unknowns). */
+enum cal_reason cal_rotation_acc_solve_acc_offset(const struct cal_rotation_acc *acc, const mat3f_t *w, vec3f_t h,
+                                                  float field_ut, vec3f_t acc_offset_g, int max_iter,
+                                                  struct cal_rotation_result *out, float *std_err_deg);
 #endif /* CALIB_CAL_ROTATION_ACC_H */

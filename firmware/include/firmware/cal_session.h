@@ -12,6 +12,8 @@
 
 #include "calib/cal_acc_offset.h"
 #include "calib/cal_coverage.h"
+#include "calib/cal_direction_cells.h"
+#include "calib/cal_rotation_acc.h"
 #include "calib/cal_deviation.h"
 #include "calib/cal_ellipse.h"
 #include "calib/cal_plane.h"
@@ -49,6 +51,10 @@ enum cal_session_state {
 /* Space rotation: accept a sample when the field direction moved this far since the last
  * accepted one (fraction of the field: 0.035 ≈ 2°) for the ellipsoid and retained points. */
 #define CAL_ROTATION_MIN_STEP_FRAC 0.035f
+/* SPACE_ROTATION coverage cells restart when the box centre of the field has moved this
+ * far (fraction of the field) since they started: early samples binned about a poor
+ * centre do not count (cal_direction_cells.h). */
+#define CAL_CELLS_RECENTRE_FRAC 0.25f
 /* PROGRESS report period in continuous modes. */
 #define CAL_PROGRESS_PERIOD_US 1000000u
 /* Plane circle: more than this share of samples too tilted fails the turn. */
@@ -87,30 +93,34 @@ struct cal_session {
     enum onsite_mode mode;
     float expected_field_ut;     /* 0: unknown */
     float expected_dip_deg;      /* valid when expected_field_ut > 0 */
-    /* space modes: every accepted sample (SPACE_ROTATION) or point (SPACE_POINTS) */
-    struct ellipsoid_acc acc;
-    /* plane circle: every level sample, and the turn tracker */
-    struct ellipse_acc plane_acc;
-    struct cal_circle_tracker tracker;
-    /* retained points (refinement, coverage, residuals), factory-corrected, in the frame
-     * of the mode: space modes fit in the sensor frame, plane modes in the carrier frame
-     * (where "level" is defined). One member is used per session. */
-    union {
-        struct cal_point_buffer sensor;
-        struct cal_point_buffer carrier;
-    } points;
-    /* SPACE_ROTATION: moments of every sample for the rotation step (O(1), sensor frame) */
-    struct cal_rotation_acc rot_acc;
     struct cal_capture capture;
-    float ref_heading_deg[CAL_POINT_BUFFER_MAX];
     float point_var_sum_ut2;     /* Σ over accepted captures of the per-axis variance of the mean */
-    /* SPACE_POINTS: moments of the points' gravity for the on-site accelerometer offset */
-    struct cal_acc_offset_acc acc_offset_acc;
-    float point_acc_var_sum_g2;  /* the same variance sum for the accelerometer */
     int ref_count;
-    vec3f_t last_accepted_mag_sensor_ut;
-    int have_last_accepted;
     uint64_t next_progress_us;
+    /* What one mode collects (the others' state shares the memory). */
+    union {
+        /* Space modes: moments only, O(1) whatever the number of samples (issue 10). */
+        struct {
+            struct ellipsoid_acc acc;          /* every accepted sample / point */
+            struct cal_rotation_acc rot_acc;   /* g⊗m moments for the rotation step, sensor frame
+                                                  (SPACE_POINTS: static, with u) */
+            struct cal_acc_offset_acc acc_offset_acc; /* SPACE_POINTS: gravity moments */
+            float point_acc_var_sum_g2;        /* point_var_sum_ut2 for the accelerometer */
+            struct cal_direction_cells cells;  /* coverage */
+            vec3f_t last_accepted_mag_sensor_ut;
+            int have_last_accepted;
+        };
+        /* Plane modes: every level sample, the turn tracker, and retained points in the
+         * carrier frame (where "level" is defined). */
+        struct {
+            struct ellipse_acc plane_acc;
+            struct cal_circle_tracker tracker;
+            struct {
+                struct cal_point_buffer carrier;
+            } points;
+            float ref_heading_deg[CAL_POINT_BUFFER_MAX];
+        };
+    };
     /* result */
     struct cal_result result;
     struct cal_acc_offset_result acc_offset; /* SPACE_POINTS: the accelerometer offset step */

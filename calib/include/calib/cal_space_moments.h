@@ -1,0 +1,36 @@
+/*
+ * cal_space_moments.h — the SPACE_POINTS / SPACE_ROTATION solve in O(1) memory: the same
+ * pipeline as cal_space_solve (cal_space.h) — both models, parsimony, checks, rotation,
+ * prediction, eq. 8 result — from the accumulators alone, no retained points:
+ *   ellipsoid and sphere: algebraic solve, then the refinement on the moments
+ *     (ellipsoid_moments.h), residual RMS from the moments;
+ *   rotation: the g⊗m moments (cal_rotation_acc.h; static points with the on-site
+ *     accelerometer offset taken out);
+ *   prediction: the covariance from the moments' normal matrix (cal_predict.h);
+ *   coverage: given by the caller (its direction cells, cal_direction_cells.h).
+ *
+ * Session (the firmware owns the state; each step one call):
+ *     ellipsoid_acc_add(&acc, m); cal_rotation_acc_add(&rot, m, a); cal_direction_cells_add(...)
+ *     [SPACE_POINTS] cal_acc_offset_add(&acc_off, a) ... cal_acc_offset_solve(...)
+ *     cal_space_solve_moments(&acc, &rot, &opt, &result)
+ */
+#ifndef CALIB_CAL_SPACE_MOMENTS_H
+#define CALIB_CAL_SPACE_MOMENTS_H
+
+#include "calib/cal_rotation_acc.h"
+#include "calib/cal_space.h"
+#include "calib/ellipsoid_fit.h"
+
+/* opt as for cal_space_solve: expected field, tolerances, min_points, recover_rotation,
+ * refine_iterations, point_noise_ut, max_predicted_error_deg, acc_offset_g (static
+ * accumulators only) and its error; rotation_mag_ut/acc_g and rotation_acc are ignored (rot
+ * is the rotation's accumulator; NULL: no rotation step). coverage_pct: the caller's
+ * figure, copied to the quality. Same reasons as cal_space_solve; a rotation that cannot be
+ * solved, or whose dip residual RMS exceeds CAL_ROTATION_MAX_RESIDUAL or standard error
+ * CAL_ROTATION_MAX_STD_ERR_DEG, is left out (NOROT). quality.points_refined = 0.
+ * Stack < 2 KB; O(refine_iterations · 10³) flops, independent of the sample count. */
+enum cal_reason cal_space_solve_moments(const struct ellipsoid_acc *acc, const struct cal_rotation_acc *rot,
+                                        const struct cal_space_options *opt, float coverage_pct,
+                                        struct cal_result *out);
+
+#endif /* CALIB_CAL_SPACE_MOMENTS_H */

@@ -1,0 +1,174 @@
+/* SPACE_* calibration from the accumulators alone (cal_space_moments.h). */
+#include "calib/cal_space_moments.h"
+#include "calib/angles.h"
+#include "calib/cal_predict.h"
+#include "calib/ellipsoid_moments.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#define CAL_MOMENTS_REFINE_MAX_ITER 3
+
+static enum cal_reason fail(struct cal_result *out, enum cal_reason why)
+{
+    onsite_params_identity(&out->params);
+    out->quality.reason = why;
+    return why;
+}
+
+static enum cal_reason check_field(float natural_ut, float expected_ut, const struct cal_space_options *opt)
+{
+    if (expected_ut > 0.0f) {
+        return (fabsf(natural_ut / expected_ut - 1.0f) * 100.0f > opt->field_tol_pct) ? CAL_FAIL_FIELD_IMPLAUSIBLE
+                                                                                    : CAL_OK;
+    }
+    return (natural_ut >= CAL_FIELD_MIN_UT && natural_ut <= CAL_FIELD_MAX_UT) ? CAL_OK : CAL_FAIL_FIELD_IMPLAUSIBLE;
+}
+
+static enum cal_reason fit_model(const struct ellipsoid_acc *acc, float expected, const struct cal_space_options *opt,
+                                 int sphere, struct ellipsoid_solution *sol)
+{
+    enum cal_reason r = sphere ? ellipsoid_fit_solve_sphere(acc, expected, sol) : ellipsoid_fit_solve(acc, expected, sol);
+    if (r == CAL_OK) {
+        r = check_field(sol->natural_field_ut, expected, opt);
+    }
+    if (r == CAL_OK) {
+        /* Gauss-Newton from the algebraic start converges in a few steps (the problem is
+         * nearly linear there); more only costs instructions. */
+        int iters = opt->refine_iterations < CAL_MOMENTS_REFINE_MAX_ITER ? opt->refine_iterations
+                                                                         : CAL_MOMENTS_REFINE_MAX_ITER;
+        r = ellipsoid_moments_refine(acc, sol, sphere, iters);
+    }
+    if (r == CAL_OK && sphere) {
+        r = check_field(sol->natural_field_ut, expected, opt);
+    }
+    if (r == CAL_OK && !sphere && !(sol->axis_ratio <= ELLIPSOID_MAX_AXIS_RATIO)) {
+        r = CAL_FAIL_SOFT_IRON_IMPLAUSIBLE;
+    }
+    return r;
+}
+
+/* Heading error (1 σ) from the moments' covariance, or the residual-only fallback. */
+static float predicted_deg(const struct ellipsoid_acc *acc, const struct ellipsoid_solution *sol, float noise_ut,
+                           float dip_deg, int sphere)
+{
+    float jtj[ELLIPSOID_MOMENTS_MAX_P * ELLIPSOID_MOMENTS_MAX_P];
+    if (ellipsoid_moments_normal(acc, sol, sphere, jtj) != 0) {
+        return NAN;
+    }
+    return cal_predict_space_heading_error_from_normal_deg(sol, jtj, acc->count, noise_ut, dip_deg, sphere);
+}
+
+enum cal_reason cal_space_solve_moments(const struct ellipsoid_acc *acc, const struct cal_rotation_acc *rot_acc,
+                                        const struct cal_space_options *opt, float coverage_pct,
+                                        struct cal_result *out)
+{
+    cal_quality_reset(&out->quality);
+    out->hard_iron_ut = vec3f(0.0f, 0.0f, 0.0f);
+    out->soft_w = mat3f_identity();
+    out->rotation = mat3f_identity();
+    struct cal_quality *q = &out->quality;
+    q->points_used = acc->count;
+    q->points_refined = 0;
+    q->spread_ratio = ellipsoid_acc_spread_ratio(acc);
+    q->coverage_pct = coverage_pct;
+
+    if (opt->min_points < ELLIPSOID_TERMS || !vec3f_is_finite(opt->acc_offset_g)) {
+        return fail(out, CAL_FAIL_INVALID_INPUT);
+    }
+    if (acc->count < opt->min_points) {
+        return fail(out, CAL_FAIL_TOO_FEW_POINTS);
+    }
+    float expected = (opt->expected_field_ut > 0.0f && isfinite(opt->expected_field_ut)) ? opt->expected_field_ut : 0.0f;
+    struct ellipsoid_solution full, sphere;
+    enum cal_reason r_full = fit_model(acc, expected, opt, 0, &full);
+    enum cal_reason r_sphere = fit_model(acc, expected, opt, 1, &sphere);
+    float rms_full = (r_full == CAL_OK) ? ellipsoid_moments_residual_rms_ut(acc, &full) : INFINITY;
+    float rms_sphere = (r_sphere == CAL_OK) ? ellipsoid_moments_residual_rms_ut(acc, &sphere) : INFINITY;
+    /* Parsimony, as cal_space_solve: soft iron only when it halves what the sphere leaves. */
+    int use_sphere;
+    if (r_full == CAL_OK) {
+        use_sphere = (r_sphere == CAL_OK) && !(rms_full * CAL_SOFT_IRON_MIN_GAIN <= rms_sphere);
+    } else {
+        int recoverable = (r_full == CAL_FAIL_POOR_COVERAGE || r_full == CAL_FAIL_NOT_ELLIPSOID ||
+                           r_full == CAL_FAIL_SOFT_IRON_IMPLAUSIBLE);
+        if (!recoverable || r_sphere != CAL_OK) {
+            if (r_full == CAL_FAIL_FIELD_IMPLAUSIBLE || r_full == CAL_FAIL_SOFT_IRON_IMPLAUSIBLE) {
+                q->field_ut = full.natural_field_ut;
+            }
+            return fail(out, r_full);
+        }
+        use_sphere = 1;
+    }
+    struct ellipsoid_solution sol = use_sphere ? sphere : full;
+    q->hard_iron_only = use_sphere;
+    q->field_ut = sol.field_ut;
+    q->residual_rms_ut = use_sphere ? rms_sphere : rms_full;
+    q->residual_pct = 100.0f * q->residual_rms_ut / sol.field_ut;
+    if (!(q->residual_pct <= opt->max_residual_pct)) {
+        return fail(out, (use_sphere && r_full != CAL_OK) ? r_full : CAL_FAIL_RESIDUAL_TOO_LARGE);
+    }
+
+    /* Rotation from the g⊗m moments (gravity less the on-site accelerometer offset). */
+    mat3f_t rot = mat3f_identity();
+    float rot_se_deg = 0.0f;
+    int rotation_done = 0;
+    if (rot_acc != NULL) {
+        vec3f_t b = rot_acc->static_points ? opt->acc_offset_g : vec3f(0.0f, 0.0f, 0.0f);
+        struct cal_rotation_result rr;
+        float se_deg = INFINITY;
+        enum cal_reason r = cal_rotation_acc_solve_acc_offset(rot_acc, &sol.w, sol.hard_iron_ut, sol.field_ut, b, 8,
+                                                              &rr, &se_deg);
+        if (opt->recover_rotation && r == CAL_OK && se_deg <= CAL_ROTATION_MAX_STD_ERR_DEG &&
+            rr.residual_rms <= CAL_ROTATION_MAX_RESIDUAL) {
+            rot_se_deg = se_deg;
+            rot = rr.r;
+            q->dip_deg = rr.dip_deg;
+            q->rotation_observed = (rr.observed_axes == 3);
+            rotation_done = 1;
+        } else {
+            /* Dip for the figures only: the start of the rotation step (R = I). */
+            struct cal_rotation_result r0;
+            if (cal_rotation_acc_solve_acc_offset(rot_acc, &sol.w, sol.hard_iron_ut, sol.field_ut, b, 0, &r0, NULL) ==
+                CAL_OK) {
+                q->dip_deg = r0.dip_deg;
+            }
+        }
+    }
+    float dip_for_error = isfinite(q->dip_deg) ? q->dip_deg : 0.0f;
+    float noise_ut = q->residual_rms_ut;
+    if (opt->point_noise_ut > 0.0f && isfinite(opt->point_noise_ut)) {
+        float np = use_sphere ? 4.0f : 9.0f;
+        float n = (float)acc->count;
+        noise_ut = fmaxf(noise_ut, opt->point_noise_ut * sqrtf(fmaxf(n - np, 1.0f) / n));
+    }
+    q->heading_error_deg = predicted_deg(acc, &sol, noise_ut, dip_for_error, use_sphere);
+    if (!isfinite(q->heading_error_deg)) {
+        float horiz = sol.field_ut * cosf(dip_for_error * RAD_PER_DEG);
+        q->heading_error_deg = cal_heading_error_from_residual_deg(
+            q->residual_rms_ut, acc->count, 9, (use_sphere ? 4 : 9) + (rotation_done ? 3 : 0), horiz);
+    }
+    float horiz_ut = sol.field_ut * cosf(dip_for_error * RAD_PER_DEG);
+    float noise_deg = (horiz_ut > 0.0f) ? DEG_PER_RAD * noise_ut / horiz_ut : INFINITY;
+    if (q->heading_error_deg > opt->max_predicted_error_deg &&
+        q->heading_error_deg > CAL_MAX_GEOMETRY_DILUTION * noise_deg) {
+        return fail(out, CAL_FAIL_POOR_COVERAGE);
+    }
+    float cos_dip = fmaxf(cosf(dip_for_error * RAD_PER_DEG), 0.1f);
+    float rot_term = rot_se_deg / cos_dip;
+    float acc_term = (opt->acc_offset_std_err_g > 0.0f && isfinite(opt->acc_offset_std_err_g))
+                         ? DEG_PER_RAD * opt->acc_offset_std_err_g * sqrtf(fmaxf(1.0f - cos_dip * cos_dip, 0.0f)) / cos_dip
+                         : 0.0f;
+    q->heading_error_max_deg = CAL_PREDICT_MAX_FACTOR * sqrtf(q->heading_error_deg * q->heading_error_deg +
+                                                              rot_term * rot_term + acc_term * acc_term);
+    out->hard_iron_ut = sol.hard_iron_ut;
+    out->soft_w = sol.w;
+    out->rotation = rot;
+    mat3f_t a = mat3f_mul(&rot, &sol.w);
+    onsite_params_from_hard_soft(&out->params, &a, sol.hard_iron_ut);
+    if (!onsite_params_valid(&out->params)) {
+        return fail(out, CAL_FAIL_NUMERICAL);
+    }
+    q->reason = CAL_OK;
+    return CAL_OK;
+}
