@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #define CAL_MOMENTS_REFINE_MAX_ITER 3
+#define CAL_PREDICT_MAX_SAMPLES 64
 
 static enum cal_reason fail(struct cal_result *out, enum cal_reason why)
 {
@@ -56,7 +57,19 @@ static float predicted_deg(const struct ellipsoid_acc *acc, const struct ellipso
     if (ellipsoid_moments_normal(acc, sol, sphere, jtj) != 0) {
         return NAN;
     }
-    return cal_predict_space_heading_error_from_normal_deg(sol, jtj, acc->count, noise_ut, dip_deg, sphere);
+    /* Information of at most CAL_PREDICT_MAX_SAMPLES samples: the errors a continuous fit
+     * leaves (field non-uniformity, motion) do not average down as 1/√n over hundreds of
+     * samples; the figure was calibrated on random cases with 64 (docs/benchmarks.md). */
+    int n = acc->count;
+    if (n > CAL_PREDICT_MAX_SAMPLES) {
+        const int np = sphere ? 4 : 9;
+        float k = (float)CAL_PREDICT_MAX_SAMPLES / (float)n;
+        for (int i = 0; i < np * np; i++) {
+            jtj[i] *= k;
+        }
+        n = CAL_PREDICT_MAX_SAMPLES;
+    }
+    return cal_predict_space_heading_error_from_normal_deg(sol, jtj, n, noise_ut, dip_deg, sphere);
 }
 
 enum cal_reason cal_space_solve_moments(const struct ellipsoid_acc *acc, const struct cal_rotation_acc *rot_acc,

@@ -16,3 +16,5 @@ target_include_directories(bench_calib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bench_calib PRIVATE compass_calib m)
 target_compile_options(bench_calib PRIVATE -Wall -Wextra -Werror)
 compass_unit_test(test_calib_model_selection test_model_selection.c ${CALFIT_SUPPORT})
+# Issue 10 part 3: the space solve from the accumulators alone (no retained points).
+compass_unit_test(test_calib_space_moments test_space_moments.c ${CALFIT_SUPPORT})
