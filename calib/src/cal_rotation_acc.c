@@ -52,6 +52,9 @@ enum cal_reason cal_rotation_acc_add(struct cal_rotation_acc *acc, vec3f_t mag_u
         z[9 + j] = gv[j];
         z[12 + j] = uv[j];
     }
+    /* ellipsoid_fit.h's quadratic φ terms */
+    z[15] = u.x * u.x, z[16] = u.y * u.y, z[17] = u.z * u.z;
+    z[18] = 2.0f * u.x * u.y, z[19] = 2.0f * u.x * u.z, z[20] = 2.0f * u.y * u.z;
     const int nt = acc->terms;
     /* Welford: scatter grows by ((n−1)/n)·d·dᵀ, d = z − previous mean. */
     acc->count++;
@@ -83,9 +86,20 @@ enum cal_reason cal_rotation_acc_add(struct cal_rotation_acc *acc, vec3f_t mag_u
 
 /* w(X): the coefficients of z in (g − b)ᵀ·X·W·(m − h)/M, and its constant part (−bᵀ·X·W·
  * (c0 − h)/M, which centring removes but the dip keeps). The u columns carry
- * −(s0/M)·(XW)ᵀb; without them (continuous accumulators) b is zero. */
+ * −(s0/M)·(XW)ᵀb; without them (continuous accumulators) b is zero. With sin_dip finite
+ * (static accumulators), the radial term −sin(dip)·ρ² /2 is added on the u and quadratic
+ * columns (its constant part is removed by the centring). */
+static float coefficients_radial(const struct cal_rotation_acc *acc, const mat3f_t *x, const mat3f_t *w, vec3f_t h,
+                                 float field_ut, vec3f_t b, float sin_dip, float *coef);
+
 static float coefficients(const struct cal_rotation_acc *acc, const mat3f_t *x, const mat3f_t *w, vec3f_t h,
                           float field_ut, vec3f_t b, float *coef)
+{
+    return coefficients_radial(acc, x, w, h, field_ut, b, NAN, coef);
+}
+
+static float coefficients_radial(const struct cal_rotation_acc *acc, const mat3f_t *x, const mat3f_t *w, vec3f_t h,
+                                 float field_ut, vec3f_t b, float sin_dip, float *coef)
 {
     mat3f_t xw = mat3f_mul(x, w);
     vec3f_t k = mat3f_mul_vec(&xw, vec3f_sub(acc->centre_ut, h));
@@ -99,6 +113,24 @@ static float coefficients(const struct cal_rotation_acc *acc, const mat3f_t *x, 
         }
         coef[9 + j] = kv[j] / field_ut;
         coef[12 + j] = -s0 * bv[j];
+    }
+    for (int t = 15; t < N_TERMS; t++) {
+        coef[t] = 0.0f;
+    }
+    if (acc->terms == CAL_ROTATION_ACC_TERMS_STATIC && isfinite(sin_dip)) {
+        /* ρ² = φ(u)·q: q of WᵀW/M² about c0 (ellipsoid_moments.h), u columns 2·q_lin. */
+        mat3f_t qf = mat3f_mul(w, w);
+        vec3f_t e = vec3f_scale(vec3f_sub(acc->centre_ut, h), 1.0f / field_ut);
+        vec3f_t qe = mat3f_mul_vec(&qf, e);
+        const float qev[3] = {qe.x, qe.y, qe.z};
+        const float q6[6] = {s0 * s0 * qf.m[0][0], s0 * s0 * qf.m[1][1], s0 * s0 * qf.m[2][2],
+                             s0 * s0 * qf.m[0][1], s0 * s0 * qf.m[0][2], s0 * s0 * qf.m[1][2]};
+        for (int j = 0; j < 3; j++) {
+            coef[12 + j] -= 0.5f * sin_dip * 2.0f * s0 * qev[j];
+        }
+        for (int t = 0; t < 6; t++) {
+            coef[15 + t] = -0.5f * sin_dip * q6[t];
+        }
     }
     return -vec3f_dot(b, k) / field_ut;
 }
@@ -127,11 +159,11 @@ static float dotn(const float *a, const float *b, int nt)
 /* Residual vector e = T·w(R) and Jacobian columns T·w(R·[e_k]×); 3×3 normal matrix of
  * the angles normalised by n·cos², its gradient, and Σ r². */
 static float normal_equations(const struct cal_rotation_acc *acc, const mat3f_t *rot, const mat3f_t *w, vec3f_t h,
-                              float field_ut, vec3f_t b, float norm, float *nm, float *grad)
+                              float field_ut, vec3f_t b, float sin_dip, float norm, float *nm, float *grad)
 {
     const int nt = acc->terms;
     float coef[N_TERMS], e[N_TERMS], jc[3][N_TERMS];
-    (void)coefficients(acc, rot, w, h, field_ut, b, coef);
+    (void)coefficients_radial(acc, rot, w, h, field_ut, b, sin_dip, coef);
     tri_mul(acc->r, nt, coef, e);
     for (int k = 0; k < 3; k++) {
         mat3f_t gk = {{{0}}};
@@ -194,7 +226,7 @@ enum cal_reason cal_rotation_acc_solve_acc_offset(const struct cal_rotation_acc 
     float n = (float)acc->count;
     float nm[9], grad[3], vec[9], eig[3];
     for (int it = 0; it < max_iter; it++) {
-        normal_equations(acc, &rot, w, h, field_ut, b, n * cos2, nm, grad);
+        normal_equations(acc, &rot, w, h, field_ut, b, s, n * cos2, nm, grad);
         if (linalg_sym_eigen(nm, vec, eig, 3) != 0) {
             return CAL_FAIL_NUMERICAL;
         }
@@ -218,7 +250,7 @@ enum cal_reason cal_rotation_acc_solve_acc_offset(const struct cal_rotation_acc 
             break;
         }
     }
-    float ss = normal_equations(acc, &rot, w, h, field_ut, b, n * cos2, nm, grad);
+    float ss = normal_equations(acc, &rot, w, h, field_ut, b, s, n * cos2, nm, grad);
     if (linalg_sym_eigen(nm, vec, eig, 3) != 0 || !isfinite(ss)) {
         return CAL_FAIL_NUMERICAL;
     }

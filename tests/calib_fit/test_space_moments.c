@@ -148,10 +148,9 @@ static void test_moments_solve_recovers_known_distortions(void **state)
            n.worst_excess_deg, n.worst_rms_rel);
     /* No loss of accuracy against the points-based solve of the same data. */
     assert_true(n.worst_h_ut < 0.1 && n.worst_rms_rel < 0.02);
-    /* Measured: 0.554° against 0.303° (the moments' rotation step keeps the radial noise of
-     * |W(m − h)|, × tan(dip) more than the tangential; the points normalised it away).
-     * Bounded here, documented in docs/benchmarks.md. */
-    assert_true(n.worst_heading_deg <= 2.0 * n.worst_heading_points_deg + 0.01 && n.worst_excess_deg < 0.3);
+    /* Measured: 0.302° against 0.303°, worst excess 0.001° (without the radial term of the
+     * static rotation moments: 0.554°, excess 0.25°). */
+    assert_true(n.worst_heading_deg <= 1.05 * n.worst_heading_points_deg + 0.01 && n.worst_excess_deg < 0.02);
 }
 
 /* An accelerometer offset left in the rotation step tilts the solved rotation; removed, it

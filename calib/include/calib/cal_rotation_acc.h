@@ -27,8 +27,12 @@
 #define CAL_ROTATION_ACC_TERMS 12
 /* Static points (SPACE_POINTS): z also carries u (3 more columns), so that an accelerometer
  * offset b known only at the solve can be taken out: (a − b)ᵀ·X·W·(m − h) differs from
- * aᵀ·X·W·(m − h) by a term linear in u and a constant. */
-#define CAL_ROTATION_ACC_TERMS_STATIC 15
+ * aᵀ·X·W·(m − h) by a term linear in u and a constant; and the quadratic terms of u (6
+ * more), so that the radial noise of each point is taken out too: the residual is
+ * gᵀ·X·W·(m − h)/M − sin(dip)·ρ with ρ = |W(m − h)|/M ≈ (1 + ρ²)/2, and ρ² is quadratic
+ * in u (ellipsoid_moments.h). Without it the radial noise enters × sin(dip), tan²(dip)
+ * times the tangential noise's share at high dip (a few points cannot average it). */
+#define CAL_ROTATION_ACC_TERMS_STATIC 21
 #define CAL_ROTATION_ACC_PACKED (CAL_ROTATION_ACC_TERMS_STATIC * (CAL_ROTATION_ACC_TERMS_STATIC + 1) / 2)
 /* A sample with ||a| − 1 g| beyond this is a jolt, not gravity. */
 #define CAL_ROTATION_ACC_GATE_G 0.05f
@@ -38,7 +42,7 @@
 struct cal_rotation_acc {
     float r[CAL_ROTATION_ACC_PACKED]; /* packed triangle (terms columns), RᵀR = scatter of z */
     float mean[CAL_ROTATION_ACC_TERMS_STATIC];
-    int terms;                       /* 12, or 15 for static points */
+    int terms;                       /* 12, or 21 for static points */
     int static_points;               /* 1: a is a static mean, used as it is (not normalised) */
     vec3f_t centre_ut;               /* c0: the first sample unless set */
     float scale_ut;                  /* s0 */
