@@ -8,7 +8,7 @@
 #include <stddef.h>
 
 #define CAL_MOMENTS_REFINE_MAX_ITER 3
-#define CAL_PREDICT_MAX_SAMPLES 64
+#define CAL_PREDICT_MAX_SAMPLES 200
 
 static enum cal_reason fail(struct cal_result *out, enum cal_reason why)
 {
@@ -57,9 +57,11 @@ static float predicted_deg(const struct ellipsoid_acc *acc, const struct ellipso
     if (ellipsoid_moments_normal(acc, sol, sphere, jtj) != 0) {
         return NAN;
     }
-    /* Information of at most CAL_PREDICT_MAX_SAMPLES samples: the errors a continuous fit
-     * leaves (field non-uniformity, motion) do not average down as 1/√n over hundreds of
-     * samples; the figure was calibrated on random cases with 64 (docs/benchmarks.md). */
+    /* Information of at most CAL_PREDICT_MAX_SAMPLES samples: what a continuous fit leaves
+     * does not average down as 1/√n over many hundreds of samples (consecutive samples
+     * share the hand's motion and the field's small non-uniformity). 200: the measured
+     * max / reported figure of random tumbles is centred near 0.9 (uncapped 1.5, 64 0.5;
+     * tools/prediction_distribution.py, docs/benchmarks.md). */
     int n = acc->count;
     if (n > CAL_PREDICT_MAX_SAMPLES) {
         const int np = sphere ? 4 : 9;
