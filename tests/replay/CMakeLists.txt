@@ -276,7 +276,7 @@ set_tests_properties(replay_prediction_distribution PROPERTIES TIMEOUT 300)
 # the factory correction. The accelerometer dominates here (tilt error × tan dip): the
 # twelve static points determine the offset (|g| = 1 g, part 5), CAL,ACC reports it
 # (−0.804, 0.601, −0.507 mg for −0.8, 0.6, −0.5), and it is applied with the on-site
-# parameters: 0.056° level / 0.134° tilted (before: 0.137° / 0.295°; goal 0.15 / 0.22).
+# parameters: 0.065° level / 0.143° tilted (before: 0.137° / 0.295°; goal 0.15 / 0.22).
 replay_test(replay_cal_dip76_acc_offset --scenario ${SPACE} --set field=52,76,5
     --line "acc_factory offset 0.0008 -0.0006 0.0005" --expect-reply "$PMCL,CAL,ACC,OK,-0.80"
     --session SPACE_POINTS:0:12 --eval-from 12 --max-heading 0.22)
