@@ -43,7 +43,7 @@ static double heading_error(const struct synth_distortion *d, const struct onsit
     return worst;
 }
 
-static void one_case(unsigned long long seed, double noise_ut, int with_offset, struct run *w)
+static void one_case_given(unsigned long long seed, double noise_ut, int with_offset, int give_offset, struct run *w)
 {
     struct synth_rng rng;
     synth_seed(&rng, seed);
@@ -85,8 +85,10 @@ static void one_case(unsigned long long seed, double noise_ut, int with_offset, 
     struct cal_space_options opt;
     cal_space_options_default(&opt);
     opt.expected_field_ut = (float)d.field_ut;
-    opt.acc_offset_g = ao.offset_g;
-    opt.acc_offset_std_err_g = ao.std_err_g;
+    if (give_offset) {
+        opt.acc_offset_g = ao.offset_g;
+        opt.acc_offset_std_err_g = ao.std_err_g;
+    }
     struct cal_result res;
     assert_int_equal(cal_space_solve_moments(&acc, &rot, &opt, 100.0f, &res), CAL_OK);
     const float bo[3] = {ao.offset_g.x, ao.offset_g.y, ao.offset_g.z};
@@ -128,6 +130,11 @@ static void one_case(unsigned long long seed, double noise_ut, int with_offset, 
     }
 }
 
+static void one_case(unsigned long long seed, double noise_ut, int with_offset, struct run *w)
+{
+    one_case_given(seed, noise_ut, with_offset, 1, w);
+}
+
 static void test_moments_solve_recovers_known_distortions(void **state)
 {
     (void)state;
@@ -154,13 +161,21 @@ static void test_moments_solve_recovers_known_distortions(void **state)
 }
 
 /* An accelerometer offset left in the rotation step tilts the solved rotation; removed, it
- * does not (the same data, offset not given to the solve). */
+ * does not (the same noise-free data, the offset given to the solve or not). */
 static void test_offset_matters_in_rotation_step(void **state)
 {
     (void)state;
-    struct run with = {0};
-    one_case(7, 0.0, 1, &with);
-    assert_true(with.worst_heading_deg < 0.01);
+    double with_worst = 0.0, without_worst = 0.0;
+    for (unsigned long long s = 1; s <= 10; s++) {
+        struct run with = {0}, without = {0};
+        one_case_given(s, 0.0, 1, 1, &with);
+        one_case_given(s, 0.0, 1, 0, &without);
+        with_worst = fmax(with_worst, with.worst_heading_deg);
+        without_worst = fmax(without_worst, without.worst_heading_deg);
+    }
+    printf("offsets to 1 mg, 10 cases: heading %.4f deg with the offset removed, %.4f deg without\n", with_worst,
+           without_worst);
+    assert_true(with_worst < 0.01 && without_worst > 0.03);
 }
 
 static void test_direction_cells(void **state)
