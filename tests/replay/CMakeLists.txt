@@ -281,3 +281,8 @@ replay_test(replay_cal_dip76_acc_offset --scenario ${SPACE} --set field=52,76,5
     --line "acc_factory offset 0.0008 -0.0006 0.0005" --expect-reply "$PMCL,CAL,ACC,OK,-0.80"
     --session SPACE_POINTS:0:12 --eval-from 12 --max-heading 0.22)
 
+# ... and when the points' gravity never leans along one axis (pitch only, no roll), that
+# offset cannot be seen: the magnetic calibration is OK, the accelerometer's is not
+# estimated (CAL,ACC,NONE,NARROW) and a zero offset is stored.
+replay_test(replay_cal_space_points_acc_narrow --scenario ${SCN}/space12_pitch_only.scn
+    --session SPACE_POINTS:0:12 --expect-reply "$PMCL,CAL,ACC,NONE,NARROW")
