@@ -2,6 +2,8 @@
  * bench_calib — one SPACE_POINTS calibration (12 points) and one PLANE_CIRCLE solve on
  * synthetic data, for instruction counts:
  *   valgrind --tool=callgrind --toggle-collect=cal_space_solve ./bench_calib
+ * and the same 12 points solved from the moments alone (what the firmware runs since
+ * issue 10): --toggle-collect=cal_space_solve_moments.
  * Prints the result so the work cannot be optimised away. Argument: repetitions (1).
  */
 #include <stdio.h>
@@ -9,6 +11,7 @@
 
 #include "calib/cal_plane.h"
 #include "calib/cal_space.h"
+#include "calib/cal_space_moments.h"
 #include "space_case.h"
 
 int main(int argc, char **argv)
@@ -30,6 +33,19 @@ int main(int argc, char **argv)
         r = cal_space_solve(&sc.acc, sc.buf.mag_ut, sc.buf.acc_g, sc.buf.n, &opt, &res);
     }
     printf("space: %s, M %.3f uT, rms %.4f uT, heading err %.3f deg\n", cal_reason_name(r),
+           (double)res.quality.field_ut, (double)res.quality.residual_rms_ut,
+           (double)res.quality.heading_error_deg);
+
+    /* The same points through the moments: static rotation moments, the solve. */
+    static struct cal_rotation_acc rot;
+    cal_rotation_acc_init_static(&rot, 0.0f);
+    for (int i = 0; i < sc.buf.n; i++) {
+        cal_rotation_acc_add(&rot, sc.buf.mag_ut[i], sc.buf.acc_g[i]);
+    }
+    for (int i = 0; i < reps; i++) {
+        r = cal_space_solve_moments(&sc.acc, &rot, &opt, 100.0f, &res);
+    }
+    printf("space from moments: %s, M %.3f uT, rms %.4f uT, heading err %.3f deg\n", cal_reason_name(r),
            (double)res.quality.field_ut, (double)res.quality.residual_rms_ut,
            (double)res.quality.heading_error_deg);
 
