@@ -108,7 +108,8 @@ void cal_acc_offset_solve(const struct cal_acc_offset_acc *acc, float noise_floo
         float sum_r = acc->sum_s - 2.0f * b_a + n * bb;
         float rhs[3];
         for (int i = 0; i < 3; i++) {
-            float aa_b = aa[i * 3] * b[0] + aa[i * 3 + 1] * b[1] + aa[i * 3 + 2] * b[2];
+            const int r0 = 3 * i;
+            float aa_b = aa[r0] * b[0] + aa[r0 + 1] * b[1] + aa[r0 + 2] * b[2];
             float sum_ar = acc->sum_as[i] - 2.0f * aa_b + bb * acc->sum_a[i];
             rhs[i] = 0.5f * (sum_ar - b[i] * sum_r);
         }

@@ -3,6 +3,7 @@
 #include "calib/linalg.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #define NT ELLIPSOID_TERMS
@@ -68,7 +69,8 @@ static void form_and_jacobian(const struct frame *f, const float *x, int sphere,
     vec3f_t qe = mat3f_mul_vec(&qf, e);
     const float qev[3] = {qe.x, qe.y, qe.z};
     for (int k = 0; k < 3; k++) { /* h: Q fixed, e moves by −e_k */
-        float *d = dq + k * NT;
+        const size_t off = (size_t)k * NT;
+        float *d = dq + off;
         memset(d, 0, NT * sizeof(float));
         d[6] = -f->st * qf.m[0][k];
         d[7] = -f->st * qf.m[1][k];
@@ -91,7 +93,7 @@ static void form_and_jacobian(const struct frame *f, const float *x, int sphere,
                 dqf.m[i][j] = ew.m[i][j] + we.m[i][j];
             }
         }
-        form_of(&dqf, e, f->st, dq + a * NT);
+        form_of(&dqf, e, f->st, dq + (size_t)a * NT);
     }
 }
 
@@ -157,7 +159,7 @@ float ellipsoid_moments_residual_rms_ut(const struct ellipsoid_acc *acc, const s
 static void scaled_normal(const struct ellipsoid_acc *acc, const float *dq, int np, float *jtj, float *cols)
 {
     for (int a = 0; a < np; a++) {
-        tri_mul(acc->r, dq + a * NT, cols + a * NT);
+        tri_mul(acc->r, dq + (size_t)a * NT, cols + (size_t)a * NT);
     }
     for (int a = 0; a < np; a++) {
         for (int b = a; b < np; b++) {
