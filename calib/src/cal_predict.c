@@ -3,7 +3,6 @@
 #include <math.h>
 #include <string.h>
 
-#include "calib/attitude.h"
 #include "calib/linalg.h"
 #include "calib/angles.h"
 #include "calib/trig.h"
@@ -90,27 +89,33 @@ static void corrected_gradient(const float *p, int sphere, vec3f_t m, vec3f_t *d
     }
 }
 
-/* d heading / d c (deg per µT) at corrected field c and gravity g, by central differences
- * of the heading itself (3 × 2 evaluations; the chain rule does the rest). */
-static vec3f_t heading_gradient(vec3f_t c, vec3f_t g, float step)
+/* Body frame = (Rz(ψ)·Ry(θ)·Rx(φ))ᵀ·NED: the explicit Ryᵀ then Rxᵀ of a level-frame
+ * vector (after Rzᵀ), shared by the test field and the heading gradient. */
+static vec3f_t level_to_body(vec3f_t n1, float cp, float sp, float cr, float sr)
 {
-    float out[3];
-    for (int k = 0; k < 3; k++) {
-        vec3f_t cp = c, cm = c;
-        float *pp = (k == 0) ? &cp.x : (k == 1) ? &cp.y : &cp.z;
-        float *pm = (k == 0) ? &cm.x : (k == 1) ? &cm.y : &cm.z;
-        *pp += step;
-        *pm -= step;
-        struct attitude ap, am;
-        attitude_compute(g, cp, &ap);
-        attitude_compute(g, cm, &am);
-        out[k] = angle_wrap_180(ap.heading_deg - am.heading_deg) / (2.0f * step);
-    }
-    return vec3f(out[0], out[1], out[2]);
+    vec3f_t n2 = vec3f(cp * n1.x - sp * n1.z, n1.y, sp * n1.x + cp * n1.z); /* Ryᵀ */
+    return vec3f(n2.x, cr * n2.y + sr * n2.z, -sr * n2.y + cr * n2.z);      /* Rxᵀ */
 }
 
-int cal_predict_space_begin(struct cal_predict_state *st, const struct ellipsoid_solution *sol, const vec3f_t *m_ut,
-                            int n, float residual_rms_ut, float dip_deg, int sphere_model)
+/* Normal matrix JᵀJ of the geometric fit over the points. */
+static void normal_of_points(const float *p, int sphere_model, const vec3f_t *m_ut, int n, float *jtj)
+{
+    const int np = sphere_model ? 4 : 9;
+    memset(jtj, 0, sizeof(float) * MAX_P * MAX_P);
+    for (int i = 0; i < n; i++) {
+        float g[MAX_P];
+        residual_gradient(p, sphere_model, m_ut[i], g);
+        for (int a = 0; a < np; a++) {
+            for (int b = 0; b < np; b++) {
+                jtj[a * np + b] += g[a] * g[b];
+            }
+        }
+    }
+}
+
+int cal_predict_space_begin_from_normal(struct cal_predict_state *st, const struct ellipsoid_solution *sol,
+                                        const float *jtj, int n, float residual_rms_ut, float dip_deg,
+                                        int sphere_model)
 {
     const int np = sphere_model ? 4 : 9;
     st->np = np;
@@ -121,26 +126,12 @@ int cal_predict_space_begin(struct cal_predict_state *st, const struct ellipsoid
     if (n <= np || !isfinite(residual_rms_ut) || !isfinite(dip_deg)) {
         return -1;
     }
-    float *p = st->p;
-    params_of(sol, sphere_model, p);
-
-    /* Normal matrix JᵀJ of the geometric fit. */
-    float jtj[MAX_P * MAX_P];
-    memset(jtj, 0, sizeof jtj);
-    for (int i = 0; i < n; i++) {
-        float g[MAX_P];
-        residual_gradient(p, sphere_model, m_ut[i], g);
-        for (int a = 0; a < np; a++) {
-            for (int b = 0; b < np; b++) {
-                jtj[a * np + b] += g[a] * g[b];
-            }
-        }
-    }
+    params_of(sol, sphere_model, st->p);
     /* The covariance shape (JᵀJ)⁻¹ once, column by column (np Cholesky solves). */
     float *cov = st->cov;
     for (int c = 0; c < np; c++) {
         float a_copy[MAX_P * MAX_P], x[MAX_P];
-        memcpy(a_copy, jtj, sizeof a_copy);
+        memcpy(a_copy, jtj, sizeof(float) * (size_t)(np * np));
         memset(x, 0, sizeof x);
         x[c] = 1.0f;
         if (linalg_cholesky_solve(a_copy, x, np) != 0) {
@@ -162,7 +153,19 @@ int cal_predict_space_begin(struct cal_predict_state *st, const struct ellipsoid
     st->f = sol->field_ut;
     st->cd = trig_cosf(dip_deg * RAD_PER_DEG);
     st->sd = trig_sinf(dip_deg * RAD_PER_DEG);
+    if (!(st->f * st->cd > 0.0f)) {
+        return -1; /* no horizontal field: heading undefined */
+    }
     return 0;
+}
+
+int cal_predict_space_begin(struct cal_predict_state *st, const struct ellipsoid_solution *sol, const vec3f_t *m_ut,
+                            int n, float residual_rms_ut, float dip_deg, int sphere_model)
+{
+    float p[MAX_P], jtj[MAX_P * MAX_P];
+    params_of(sol, sphere_model, p);
+    normal_of_points(p, sphere_model, m_ut, n > 0 ? n : 0, jtj);
+    return cal_predict_space_begin_from_normal(st, sol, jtj, n, residual_rms_ut, dip_deg, sphere_model);
 }
 
 #define PREDICT_TILTS 3
@@ -178,33 +181,32 @@ int cal_predict_space_iterate(struct cal_predict_state *st, int max_attitudes)
         const int t = st->index / PREDICT_HEADINGS, k = st->index % PREDICT_HEADINGS;
         float cp = trig_cosf(tilts[t][0] * RAD_PER_DEG), sp = trig_sinf(tilts[t][0] * RAD_PER_DEG);
         float cr = trig_cosf(tilts[t][1] * RAD_PER_DEG), sr = trig_sinf(tilts[t][1] * RAD_PER_DEG);
-        {
-            float psi = (float)k * 30.0f * RAD_PER_DEG, cy = trig_cosf(psi), sy = trig_sinf(psi);
-            /* Body = (Rz(ψ)·Ry(θ)·Rx(φ))ᵀ·NED for the field (f cd, 0, f sd) and gravity. */
-            vec3f_t n1 = vec3f(cy * f * cd, -sy * f * cd, f * sd);             /* Rzᵀ */
-            vec3f_t n2 = vec3f(cp * n1.x - sp * n1.z, n1.y, sp * n1.x + cp * n1.z); /* Ryᵀ */
-            vec3f_t b = vec3f(n2.x, cr * n2.y + sr * n2.z, -sr * n2.y + cr * n2.z); /* Rxᵀ */
-            vec3f_t g = vec3f(-sp, cp * sr, cp * cr);
-            vec3f_t m = vec3f_add(mat3f_mul_vec(&st->winv, b), st->hard_iron_ut);
-            /* Heading gradient: d heading/d c (numerical) times d c/d p (analytic). */
-            vec3f_t dc[MAX_P];
-            corrected_gradient(p, sphere_model, m, dc);
-            vec3f_t dpsi = heading_gradient(b, g, 1e-3f * f);
-            float grad[MAX_P] = {0}; /* only np entries are set; the copy below reads all */
-            for (int a = 0; a < np; a++) {
-                grad[a] = vec3f_dot(dpsi, dc[a]);
-            }
-            float quad = 0.0f;
-            for (int a = 0; a < np; a++) {
-                float row = 0.0f;
-                for (int c = 0; c < np; c++) {
-                    row += cov[a * np + c] * grad[c];
-                }
-                quad += grad[a] * row;
-            }
-            st->var_sum += st->sigma2 * quad;
-            st->count++;
+        float psi = (float)k * 30.0f * RAD_PER_DEG, cy = trig_cosf(psi), sy = trig_sinf(psi);
+        /* Body = (Rz(ψ)·Ry(θ)·Rx(φ))ᵀ·NED for the field (f cd, 0, f sd). */
+        vec3f_t n1 = vec3f(cy * f * cd, -sy * f * cd, f * sd); /* Rzᵀ */
+        vec3f_t b = level_to_body(n1, cp, sp, cr, sr);
+        vec3f_t m = vec3f_add(mat3f_mul_vec(&st->winv, b), st->hard_iron_ut);
+        /* Heading gradient, analytic: in the level frame the field is (H cos ψ, −H sin ψ,
+         * Z) and ψ = atan2(−y, x), so d ψ/d h = −(sin ψ, cos ψ, 0)/H; in the body frame
+         * the same rotation as the field. Times d c/d p (analytic). */
+        vec3f_t dc[MAX_P];
+        corrected_gradient(p, sphere_model, m, dc);
+        const float k_deg = DEG_PER_RAD / (f * cd);
+        vec3f_t dpsi = level_to_body(vec3f(-sy * k_deg, -cy * k_deg, 0.0f), cp, sp, cr, sr);
+        float grad[MAX_P] = {0}; /* only np entries are set; the copy below reads all */
+        for (int a = 0; a < np; a++) {
+            grad[a] = vec3f_dot(dpsi, dc[a]);
         }
+        float quad = 0.0f;
+        for (int a = 0; a < np; a++) {
+            float row = 0.0f;
+            for (int c = 0; c < np; c++) {
+                row += cov[a * np + c] * grad[c];
+            }
+            quad += grad[a] * row;
+        }
+        st->var_sum += st->sigma2 * quad;
+        st->count++;
     }
     return st->index < PREDICT_TILTS * PREDICT_HEADINGS;
 }
@@ -214,14 +216,26 @@ float cal_predict_space_finish(const struct cal_predict_state *st)
     return sqrtf(st->var_sum / (float)st->count);
 }
 
-float cal_predict_space_heading_error_deg(const struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n,
-                                    float residual_rms_ut, float dip_deg, int sphere_model)
+static float run_to_end(struct cal_predict_state *st, int began)
 {
-    struct cal_predict_state st;
-    if (cal_predict_space_begin(&st, sol, m_ut, n, residual_rms_ut, dip_deg, sphere_model) != 0) {
+    if (began != 0) {
         return NAN;
     }
-    while (cal_predict_space_iterate(&st, PREDICT_TILTS * PREDICT_HEADINGS)) {
+    while (cal_predict_space_iterate(st, PREDICT_TILTS * PREDICT_HEADINGS)) {
     }
-    return cal_predict_space_finish(&st);
+    return cal_predict_space_finish(st);
+}
+
+float cal_predict_space_heading_error_deg(const struct ellipsoid_solution *sol, const vec3f_t *m_ut, int n,
+                                          float residual_rms_ut, float dip_deg, int sphere_model)
+{
+    struct cal_predict_state st;
+    return run_to_end(&st, cal_predict_space_begin(&st, sol, m_ut, n, residual_rms_ut, dip_deg, sphere_model));
+}
+
+float cal_predict_space_heading_error_from_normal_deg(const struct ellipsoid_solution *sol, const float *jtj, int n,
+                                                      float residual_rms_ut, float dip_deg, int sphere_model)
+{
+    struct cal_predict_state st;
+    return run_to_end(&st, cal_predict_space_begin_from_normal(&st, sol, jtj, n, residual_rms_ut, dip_deg, sphere_model));
 }

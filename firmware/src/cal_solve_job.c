@@ -4,20 +4,20 @@
 
 #include <math.h>
 
+#include "calib/cal_space_moments.h"
 #include "firmware/cal_session_plane.h"
 
 enum stage {
     STAGE_NONE = 0,
-    STAGE_SPACE_BEGIN,      /* options, input checks */
-    STAGE_FULL_SOLVE,       /* 10-term algebraic fit */
-    STAGE_FULL_REFINE,      /* one Levenberg-Marquardt iteration per step */
-    STAGE_SPHERE,           /* sphere fit and its Gauss-Newton refinement */
-    STAGE_SELECT,           /* model choice, residuals, coverage */
+    STAGE_SPACE_BEGIN,      /* options, the accelerometer's offset, input checks */
+    STAGE_FULL,             /* 10-term algebraic fit and its refinement on the moments */
+    STAGE_SPHERE,           /* sphere fit and its refinement */
+    STAGE_SELECT,           /* model choice, residual */
     STAGE_ROTATION,         /* rotation step, dip */
     STAGE_PREDICT_BEGIN,    /* parameter covariance */
     STAGE_PREDICT,          /* CAL_SOLVE_PREDICT_ATTITUDES_PER_STEP test attitudes per step */
     STAGE_SPACE_FINISH,     /* prediction checks, eq. 8 parameters */
-    STAGE_PLANE,            /* the plane modes' fits (short) */
+    STAGE_PLANE,            /* the plane modes' fits */
     STAGE_PENDING,          /* the record SAVE would store */
     STAGE_REFERENCE,        /* its disturbance reference, a few retained points per step */
     STAGE_DONE,
@@ -31,18 +31,23 @@ void cal_solve_job_start(struct cal_session *s)
                                                                                       : STAGE_PLANE;
 }
 
+/* The space solve's options; SPACE_POINTS first takes the accelerometer's share: its offset
+ * from the points' gravity (|g| = 1 g), used by the rotation step and stored with the
+ * result. */
 static void space_options(struct cal_session *s)
 {
-    const struct cal_point_buffer *p = &s->points.sensor;
     struct cal_space_options *opt = &s->job.opt;
     cal_space_options_default(opt);
     opt->expected_field_ut = s->expected_field_ut;
     opt->min_points = (s->mode == ONSITE_SPACE_POINTS) ? CAL_SPACE_POINTS_MIN : CAL_ROTATION_SAMPLES_MIN;
-    if (s->mode == ONSITE_SPACE_POINTS && p->n > 0) {
-        opt->point_noise_ut = sqrtf(s->point_var_sum_ut2 / (float)p->n);
-    }
-    if (s->mode == ONSITE_SPACE_ROTATION) {
-        opt->rotation_acc = &s->rot_acc;
+    const int n = s->acc.count;
+    if (s->mode == ONSITE_SPACE_POINTS && n > 0) {
+        opt->point_noise_ut = sqrtf(s->point_var_sum_ut2 / (float)n);
+        cal_acc_offset_solve(&s->acc_offset_acc, sqrtf(s->point_acc_var_sum_g2 / (float)n), &s->acc_offset);
+        if (s->acc_offset.status == CAL_ACC_OFFSET_ESTIMATED) {
+            opt->acc_offset_g = s->acc_offset.offset_g;
+            opt->acc_offset_std_err_g = s->acc_offset.std_err_g;
+        }
     }
 }
 
@@ -56,36 +61,34 @@ static int solved(struct cal_session *s, enum cal_reason why)
 static int step(struct cal_session *s, const struct compass_model *model)
 {
     struct cal_solve_job *j = &s->job;
-    struct cal_space_work *w = &j->space;
+    struct cal_space_moments_work *w = &j->space;
     enum cal_reason r;
     switch (j->stage) {
-    case STAGE_SPACE_BEGIN: {
-        const struct cal_point_buffer *p = &s->points.sensor;
+    case STAGE_SPACE_BEGIN:
         space_options(s);
-        r = cal_space_stage_begin(w, &s->acc, p->mag_ut, p->acc_g, p->n, &j->opt, &s->result);
-        return (r == CAL_OK) ? STAGE_FULL_SOLVE : solved(s, r);
-    }
-    case STAGE_FULL_SOLVE:
-        cal_space_stage_full_solve(w);
-        return STAGE_FULL_REFINE;
-    case STAGE_FULL_REFINE:
-        return cal_space_stage_full_refine(w) ? STAGE_FULL_REFINE : STAGE_SPHERE;
+        r = cal_space_moments_stage_begin(w, &s->acc, &s->rot_acc, &j->opt, cal_direction_cells_pct(&s->cells),
+                                          &s->result);
+        return (r == CAL_OK) ? STAGE_FULL : solved(s, r);
+    case STAGE_FULL:
+        cal_space_moments_stage_full(w);
+        return STAGE_SPHERE;
     case STAGE_SPHERE:
-        cal_space_stage_sphere(w);
+        cal_space_moments_stage_sphere(w);
         return STAGE_SELECT;
     case STAGE_SELECT:
-        r = cal_space_stage_select(w);
+        r = cal_space_moments_stage_select(w);
         return (r == CAL_OK) ? STAGE_ROTATION : solved(s, r);
     case STAGE_ROTATION:
-        r = cal_space_stage_rotation(w);
-        return (r == CAL_OK) ? STAGE_PREDICT_BEGIN : solved(s, r);
+        cal_space_moments_stage_rotation(w);
+        return STAGE_PREDICT_BEGIN;
     case STAGE_PREDICT_BEGIN:
-        cal_space_stage_predict_begin(w);
+        cal_space_moments_stage_predict_begin(w);
         return STAGE_PREDICT;
     case STAGE_PREDICT:
-        return cal_space_stage_predict(w, CAL_SOLVE_PREDICT_ATTITUDES_PER_STEP) ? STAGE_PREDICT : STAGE_SPACE_FINISH;
+        return cal_space_moments_stage_predict(w, CAL_SOLVE_PREDICT_ATTITUDES_PER_STEP) ? STAGE_PREDICT
+                                                                                        : STAGE_SPACE_FINISH;
     case STAGE_SPACE_FINISH:
-        return solved(s, cal_space_stage_finish(w));
+        return solved(s, cal_space_moments_stage_finish(w));
     case STAGE_PLANE:
         return solved(s, session_plane_solve(s, model));
     case STAGE_PENDING:

@@ -273,9 +273,16 @@ add_test(NAME replay_prediction_distribution
 set_tests_properties(replay_prediction_distribution PROPERTIES TIMEOUT 300)
 
 # Issue 10's table, the high-dip case: dip 76°, 0.8 mg of accelerometer offset left after
-# the factory correction. The accelerometer dominates here (tilt error × tan dip); the
-# on-site accelerometer-offset estimate (issue 10 part 5) is not done yet, so this records
-# today's level (0.13° level / 0.28° tilted) and that the reported figure covers it.
+# the factory correction. The accelerometer dominates here (tilt error × tan dip): the
+# twelve static points determine the offset (|g| = 1 g, part 5), CAL,ACC reports it
+# (−0.804, 0.601, −0.507 mg for −0.8, 0.6, −0.5), and it is applied with the on-site
+# parameters: 0.065° level / 0.143° tilted (before: 0.137° / 0.295°; goal 0.15 / 0.22).
 replay_test(replay_cal_dip76_acc_offset --scenario ${SPACE} --set field=52,76,5
-    --line "acc_factory offset 0.0008 -0.0006 0.0005"
-    --session SPACE_POINTS:0:12 --eval-from 12 --max-heading 0.3)
+    --line "acc_factory offset 0.0008 -0.0006 0.0005" --expect-reply "$PMCL,CAL,ACC,OK,-0.80"
+    --session SPACE_POINTS:0:12 --eval-from 12 --max-heading 0.22)
+
+# ... and when the points' gravity never leans along one axis (pitch only, no roll), that
+# offset cannot be seen: the magnetic calibration is OK, the accelerometer's is not
+# estimated (CAL,ACC,NONE,NARROW) and a zero offset is stored.
+replay_test(replay_cal_space_points_acc_narrow --scenario ${SCN}/space12_pitch_only.scn
+    --session SPACE_POINTS:0:12 --expect-reply "$PMCL,CAL,ACC,NONE,NARROW")

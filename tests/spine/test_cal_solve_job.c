@@ -1,6 +1,6 @@
 /* Issue 15: the stepped on-site solve and the shared session area.
- * - the job's steps give the result calib's all-at-once cal_space_solve() gives on the same
- *   session inputs, bit for bit, in more than one step, each step leaving the main loop;
+ * - the job's steps give the result calib's all-at-once moments solve gives on the same
+ *   session inputs (cal_space_solve_moments), bit for bit, in more than one step, each step leaving the main loop;
  * - while the job runs the command reader takes no line: CAL,END then GET,RATE in one burst
  *   answers GET,RATE after the RESULT, and samples keep being taken (and output) meanwhile;
  * - FACTORY,START is refused while an on-site session is open and CAL,START while a factory
@@ -70,11 +70,10 @@ static void test_steps_equal_one_go(void **state)
     cal_space_options_default(&opt);
     opt.expected_field_ut = copy.expected_field_ut;
     opt.min_points = CAL_ROTATION_SAMPLES_MIN;
-    opt.rotation_acc = &copy.rot_acc;
     struct cal_result want;
     memset(&want, 0, sizeof want);
-    enum cal_reason why = cal_space_solve(&copy.acc, copy.points.sensor.mag_ut, copy.points.sensor.acc_g,
-                                          copy.points.sensor.n, &opt, &want);
+    enum cal_reason why = cal_space_solve_moments(&copy.acc, &copy.rot_acc, &opt,
+                                                  cal_direction_cells_pct(&copy.cells), &want);
     assert_int_equal(why, CAL_OK);
 
     fake_board_tx_clear(&board);
