@@ -22,7 +22,27 @@ struct loop {
     uint64_t serial_retry_us; /* a tty/pty that hung up is read again from then on */
     uint64_t period_us; /* polling tick (chips without data-ready) */
     uint64_t next_tick_us;
+    uint64_t last_row_us;  /* replay: device time of the last row delivered */
+    int job_at_row;        /* replay: a solve job was running after that row's pass */
 };
+
+/* A solve job (CAL,END, FACTORY,END) is stepped once per main-loop pass. The board's loop
+ * also wakes every millisecond (SysTick); compass-sim gives a job that was running at the
+ * last row one pass per millisecond of the gap before the next (at least one). A replay
+ * here does the same, so its sentences stay those of compass-sim. */
+#define JOB_PASS_US 1000u
+static void job_passes_before_row(struct app *app, struct linux_hal *lh, const struct loop *l, uint64_t row_us)
+{
+    if (!l->job_at_row) {
+        return;
+    }
+    uint64_t gap = row_us > l->last_row_us ? row_us - l->last_row_us : 0u;
+    uint64_t passes = gap / JOB_PASS_US;
+    for (uint64_t k = 0; (k < passes || k == 0u) && app_solve_busy(app); k++) {
+        lh->replay_budget = 0; /* a pass without a sample */
+        app_poll(app);
+    }
+}
 
 static int setup_signals(struct loop *l)
 {
@@ -112,8 +132,18 @@ int linux_loop_run(struct app *app, struct linux_hal *lh, const struct linux_opt
          * the commands that came before it, as compass-sim delivers script lines between
          * samples (a late wake-up still cannot tell which came first). */
         do {
+            int row_due = lh->replay_on && replay_source_pending(&lh->replay) &&
+                          replay_source_due_us(&lh->replay) <= linux_clock_now_us(&lh->clock);
+            uint64_t row_us = row_due ? replay_source_due_us(&lh->replay) : 0u;
+            if (row_due) {
+                job_passes_before_row(app, lh, &l, row_us);
+            }
             lh->replay_budget = 1;
             app_poll(app);
+            if (row_due) {
+                l.last_row_us = row_us;
+                l.job_at_row = app_solve_busy(app);
+            }
             if (lh->replay_on) {
                 (void)serial_port_fill(&lh->serial);
             }
@@ -159,7 +189,13 @@ int linux_loop_run(struct app *app, struct linux_hal *lh, const struct linux_opt
             gpio_i = n;
             p[n++] = (struct pollfd){.fd = gpio_drdy_fd(&lh->gpio), .events = POLLIN};
         }
-        arm_at(&l, lh, next_wake_us(&l, lh, linux_clock_now_us(&lh->clock)));
+        uint64_t wake = next_wake_us(&l, lh, linux_clock_now_us(&lh->clock));
+        if (!lh->replay_on && app_solve_busy(app)) {
+            /* Live: a running job gets the board's millisecond passes. */
+            uint64_t soon = linux_clock_now_us(&lh->clock) + JOB_PASS_US;
+            wake = soon < wake ? soon : wake;
+        }
+        arm_at(&l, lh, wake);
         if (poll(p, (nfds_t)n, -1) < 0) {
             if (errno == EINTR) {
                 continue;
