@@ -28,6 +28,7 @@ void cal_circle_tracker_init(struct cal_circle_tracker *t)
     t->samples = 0;
     t->tilted = 0;
     t->too_fast = 0;
+    t->pitch_sum_deg = t->roll_sum_deg = t->tilt_sq_sum_deg2 = t->tilt_max_deg = 0.0f;
 }
 
 unsigned cal_circle_tracker_add(struct cal_circle_tracker *t, float x_ut, float y_ut,
@@ -69,6 +70,11 @@ unsigned cal_circle_tracker_add(struct cal_circle_tracker *t, float x_ut, float 
         t->anchor_y = y_ut;
     }
     t->samples++;
+    float tilt = fmaxf(fabsf(pitch_deg), fabsf(roll_deg));
+    t->pitch_sum_deg += pitch_deg;
+    t->roll_sum_deg += roll_deg;
+    t->tilt_sq_sum_deg2 += pitch_deg * pitch_deg + roll_deg * roll_deg;
+    t->tilt_max_deg = fmaxf(t->tilt_max_deg, tilt);
     if (fabsf(t->unwrapped_deg) >= 360.0f) {
         flags |= CIRCLE_COMPLETE;
     }

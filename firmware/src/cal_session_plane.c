@@ -5,6 +5,8 @@
 
 #include "calib/attitude.h"
 #include "calib/angles.h"
+#include "calib/cal_plane_deck.h"
+#include "calib/cal_plane_predict.h"
 
 
 int session_plane_circle_sample(struct cal_session *s, const struct compass_reading *r,
@@ -17,11 +19,15 @@ int session_plane_circle_sample(struct cal_session *s, const struct compass_read
     if (u.att.flags & (ATT_ACC_INVALID | ATT_MAG_INVALID)) {
         return 0;
     }
+    /* Up to the deck's tilt limit: a rolling deck is tilted most of the time. */
     unsigned flags = cal_circle_tracker_add(&s->tracker, u.att.level_mag.x, u.att.level_mag.y, u.att.pitch_deg,
-                                            u.att.roll_deg, CAL_PLANE_TILT_LIMIT_DEG);
+                                            u.att.roll_deg, CAL_DECK_TILT_LIMIT_DEG);
     if (!(flags & CIRCLE_TILTED) && ellipse_acc_add(&s->plane_acc, u.att.level_mag.x, u.att.level_mag.y) == CAL_OK) {
         float scale = (s->expected_field_ut > 0.0f) ? s->expected_field_ut : u.field_ut;
         cal_point_buffer_offer(&s->points.carrier, u.mag_carrier_ut, u.acc_carrier_g, CAL_PLANE_MIN_STEP_FRAC * scale);
+        /* The rolling-deck fit's moments (carrier frame; unused by a level turn). */
+        (void)ellipsoid_acc_add(&s->acc, u.mag_carrier_ut);
+        (void)cal_rotation_acc_add(&s->rot_acc, u.mag_carrier_ut, u.acc_carrier_g);
     }
     return (flags & CIRCLE_COMPLETE) != 0;
 }
@@ -65,10 +71,36 @@ static enum cal_reason circle_solve(struct cal_session *s)
     if (fabsf(t->unwrapped_deg) < CAL_PLANE_END_MIN_TURN_DEG) {
         return CAL_FAIL_INCOMPLETE_TURN;
     }
+    /* A platform tilted on average is not a level turn, rolling or not. */
+    const float n_acc = (float)(t->samples > 0 ? t->samples : 1);
+    if (fabsf(t->pitch_sum_deg / n_acc) > CAL_PLANE_TILT_LIMIT_DEG ||
+        fabsf(t->roll_sum_deg / n_acc) > CAL_PLANE_TILT_LIMIT_DEG) {
+        return CAL_FAIL_NOT_LEVEL;
+    }
     struct cal_plane_options opt;
     plane_options(s, &opt);
     const struct cal_point_buffer *p = &s->points.carrier;
-    return cal_plane_circle_solve(&s->plane_acc, p->mag_ut, p->acc_g, p->n, &opt, &s->result);
+    const float tilt_rms_deg = sqrtf(t->tilt_sq_sum_deg2 / n_acc);
+    const int deck = tilt_rms_deg >= CAL_DECK_MIN_TILT_RMS_DEG;
+    const float max_residual_pct = opt.max_residual_pct;
+    s->deck.used = 0;
+    s->deck.tilt_rms_deg = tilt_rms_deg;
+    s->deck.tilt_max_deg = t->tilt_max_deg;
+    s->deck.hz_source = (opt.expected_field_ut > 0.0f) ? CAL_DECK_HZ_EXPECTED : CAL_DECK_HZ_ZERO;
+    s->deck.couplings_fitted = 0;
+    if (deck) {
+        /* The 2-D fit is only the start: the tilts blur it until the deck fit runs. */
+        opt.tilt_limit_deg = CAL_DECK_TILT_LIMIT_DEG;
+        opt.max_residual_pct = CAL_DECK_START_MAX_RESIDUAL_PCT;
+        opt.circle_max_gap_deg = CAL_DECK_MAX_GAP_DEG;
+    }
+    enum cal_reason why = cal_plane_circle_solve(&s->plane_acc, p->mag_ut, p->acc_g, p->n, &opt, &s->result);
+    if (why == CAL_OK && deck) {
+        why = cal_plane_deck_refine(&s->acc, &s->rot_acc, p->mag_ut, p->acc_g, p->n, opt.expected_field_ut > 0.0f,
+                                    tilt_rms_deg, t->tilt_max_deg, max_residual_pct, opt.circle_max_gap_deg,
+                                    &s->result, &s->deck);
+    }
+    return why;
 }
 
 /* PLANE_POINTS with reference headings. With 5 or more points the field is corrected first
@@ -133,6 +165,12 @@ enum cal_reason session_plane_solve(struct cal_session *s, const struct compass_
         why = cal_plane_points_solve(p->mag_ut, p->acc_g, p->n, &opt, &s->result);
     }
     s->result.quality.level_only = 1;
+    if (why == CAL_OK && !s->deviation.valid) {
+        /* The reported figure: the fit's own error, the unseen rotation, coverage. */
+        struct cal_quality *q = &s->result.quality;
+        float gap = cal_plane_heading_gap_deg(&s->result.params, p->mag_ut, p->acc_g, p->n);
+        q->heading_error_max_deg = cal_plane_predict_max_deg(q->heading_error_deg, &s->result.params.a, gap);
+    }
     if (why == CAL_OK) {
         carrier_to_sensor_frame(&s->result.params, &model->R_carrier_sensor);
         if (!onsite_params_valid(&s->result.params)) {

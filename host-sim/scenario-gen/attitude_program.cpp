@@ -46,6 +46,16 @@ void apply_wobble(const Wobble &w, double t_s, Attitude &a, Eigen::Vector3d &lin
                                                 std::sin(om * 1.51 * tau));
 }
 
+// Rolling deck: roll and pitch sines, sway/surge acceleration, all zero when it starts.
+void apply_deck(const Deck &k, double t_s, Attitude &a, Eigen::Vector3d &lin_acc_mg)
+{
+    const double tau = t_s - k.t_on_s;
+    const double om_r = 2.0 * kPi * k.roll_hz, om_p = 2.0 * kPi * k.pitch_hz;
+    a.roll_deg += k.roll_amp_deg * std::sin(om_r * tau);
+    a.pitch_deg += k.pitch_amp_deg * std::sin(om_p * tau);
+    lin_acc_mg += k.lin_acc_mg * Eigen::Vector3d(std::sin(om_p * tau), std::sin(om_r * tau), 0.0);
+}
+
 }  // namespace
 
 double wrap_360(double deg)
@@ -136,6 +146,9 @@ ProgramSample evaluate_program(const Scenario &s, double t_s, int segment_hint)
     }
     if (seg.wobble.active()) {
         apply_wobble(seg.wobble, t_s, a, out.lin_acc_ned_mg);
+    }
+    if (seg.deck.active()) {
+        apply_deck(seg.deck, t_s, a, out.lin_acc_ned_mg);
     }
     out.attitude = normalize_attitude(a);
     out.is_static = (seg.kind == SegmentKind::Hold);

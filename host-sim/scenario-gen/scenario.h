@@ -27,6 +27,19 @@ struct Wobble {
     bool active() const { return amplitude_deg > 0.0 || lin_acc_mg > 0.0; }
 };
 
+// A ship's rolling deck added on top of the programmed attitude (0 amplitudes = off):
+// roll and pitch sines, and a sway/surge acceleration (NED x at the pitch frequency, y at
+// the roll frequency) for a compass away from the roll centre.
+struct Deck {
+    double roll_amp_deg = 0.0;
+    double roll_hz = 0.0;
+    double pitch_amp_deg = 0.0;
+    double pitch_hz = 0.0;
+    double lin_acc_mg = 0.0;
+    double t_on_s = 0.0;   // sines start at 0 when the directive takes effect
+    bool active() const { return roll_amp_deg > 0.0 || pitch_amp_deg > 0.0 || lin_acc_mg > 0.0; }
+};
+
 // Firmware-side factory correction of one sensor, seed eqs. 4/5: v1 = T(θ)·(k⊙v0 + o).
 struct FactoryAxis {
     Eigen::Vector3d gain = Eigen::Vector3d::Ones();
@@ -51,6 +64,7 @@ struct Segment {
     double pitch_amp_deg = 70.0;  // rotate: tumble excursions (default: all orientations)
     double roll_amp_deg = 160.0;
     Wobble wobble;
+    Deck deck;
     int source_line = 0;
 };
 

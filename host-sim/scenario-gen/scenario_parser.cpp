@@ -45,7 +45,7 @@ std::vector<std::string> split_words(const std::string &text)
 const std::set<std::string> kSettingKeys = {"rate_hz", "t0", "field", "noise", "mount", "hard_iron",
                                             "soft_iron", "mag_factory", "acc_factory",
                                             "temperature", "seed", "clip"};
-const std::set<std::string> kSegmentKeys = {"hold", "move", "sweep", "turn", "rotate", "wobble"};
+const std::set<std::string> kSegmentKeys = {"hold", "move", "sweep", "turn", "rotate", "wobble", "deck"};
 
 double number(const Directive &d, size_t i, const char *what)
 {
@@ -246,6 +246,27 @@ public:
             require(d, !w.active() || w.freq_hz > 0.0, "an active wobble needs a frequency > 0");
             w.t_on_s = t_;
             wobble_ = w;
+        } else if (d.key == "deck") {
+            if (d.args.size() != 5) {
+                expect_count(d, 4, "<roll_amp_deg> <roll_hz> <pitch_amp_deg> <pitch_hz> [lin_acc_mg]  (0 0 0 0 = off)");
+            }
+            Deck k;
+            k.roll_amp_deg = number(d, 0, "deck roll amplitude");
+            k.roll_hz = number(d, 1, "deck roll frequency");
+            k.pitch_amp_deg = number(d, 2, "deck pitch amplitude");
+            k.pitch_hz = number(d, 3, "deck pitch frequency");
+            k.lin_acc_mg = (d.args.size() == 5) ? number(d, 4, "deck linear acceleration") : 0.0;
+            require(d, k.roll_amp_deg >= 0.0 && k.roll_amp_deg <= 45.0 && k.pitch_amp_deg >= 0.0 &&
+                           k.pitch_amp_deg <= 45.0,
+                    "deck amplitudes must be in [0, 45] deg");
+            require(d, k.roll_hz >= 0.0 && k.pitch_hz >= 0.0 && k.lin_acc_mg >= 0.0,
+                    "deck frequencies and acceleration must be >= 0");
+            require(d, (k.roll_amp_deg == 0.0 && k.lin_acc_mg == 0.0) || k.roll_hz > 0.0,
+                    "an active deck roll needs a frequency > 0");
+            require(d, (k.pitch_amp_deg == 0.0 && k.lin_acc_mg == 0.0) || k.pitch_hz > 0.0,
+                    "an active deck pitch needs a frequency > 0");
+            k.t_on_s = t_;
+            deck_ = k;
         }
     }
 
@@ -276,6 +297,7 @@ private:
         seg.from = current_;
         seg.to = to;
         seg.wobble = wobble_;
+        seg.deck = deck_;
         seg.source_line = line_number(d);
         return seg;
     }
@@ -338,6 +360,7 @@ private:
     double t_ = 0.0;
     Attitude current_;   // the carrier starts level, facing magnetic north
     Wobble wobble_;
+    Deck deck_;
 };
 
 std::vector<Directive> read_directives(const std::string &source_name, const std::vector<std::string> &lines,

@@ -58,6 +58,9 @@ struct cal_circle_tracker {
     float max_step_deg;     /* largest per-sample heading step seen */
     int samples;
     int tilted;             /* samples beyond the tilt limit */
+    /* tilt of the accepted samples (deg): sums of pitch, roll and tilt², the largest tilt
+     * (a rolling deck: cal_plane_deck.h) */
+    float pitch_sum_deg, roll_sum_deg, tilt_sq_sum_deg2, tilt_max_deg;
     int too_fast;           /* steps beyond CAL_PLANE_MAX_STEP_DEG */
 };
 

@@ -14,6 +14,7 @@
 #include "calib/cal_deviation.h"
 #include "calib/cal_ellipse.h"
 #include "calib/cal_plane.h"
+#include "calib/cal_plane_deck.h"
 #include "calib/cal_quality.h"
 #include "calib/cal_space.h"
 #include "calib/compass_model.h"
@@ -52,6 +53,13 @@ enum cal_session_state {
 #define CAL_PROGRESS_PERIOD_US 1000000u
 /* Plane circle: more than this share of samples too tilted fails the turn. */
 #define CAL_PLANE_MAX_BAD_SHARE 0.2f
+/* Plane circle on a rolling deck: the 2-D start's residual limit (% of the field; the
+ * deck fit then applies the usual one). */
+#define CAL_DECK_START_MAX_RESIDUAL_PCT 10.0f
+/* ... and the largest heading gap of the retained points: they are taken by field step,
+ * which the roll triggers too, so they are less even than on a level turn (the turn
+ * itself is checked by the tracker; every sample is in the moments). */
+#define CAL_DECK_MAX_GAP_DEG 45.0f
 /* Plane circle: the least turn an explicit END accepts. */
 #define CAL_PLANE_END_MIN_TURN_DEG 330.0f
 /* Plane circle: retained points are kept this far apart (fraction of the field; half the
@@ -111,6 +119,7 @@ struct cal_session {
     struct cal_result result;
     struct deviation_params deviation; /* PLANE_POINTS with references */
     struct cal_result plane_field_fit; /* PLANE_POINTS with references: the 2-D field fit */
+    struct cal_deck_info deck;         /* PLANE_CIRCLE: what the rolling-deck fit determined */
     struct onsite_record pending;      /* what SAVE would store (valid when result OK) */
 };
 

@@ -1,0 +1,86 @@
+/*
+ * cal_plane_deck.h — PLANE_CIRCLE on a rolling deck: the measured attitude in the plane fit.
+ *
+ * A level turn sees the field only through the carrier's horizontal plane, so the vertical
+ * hard iron hz and the soft-iron terms that couple the vertical axis (W13, W23, W31, W32,
+ * W33) stay unknown, and at a tilt τ they leak into the heading as ~ τ·hz/H. When the deck
+ * rolls and pitches during the turn, the accelerometer says where the vertical is at every
+ * sample, and two conditions on the corrected field b = W·(m − h) (carrier frame) pin
+ * these terms down:
+ *   - constant magnitude, |b|² = F²: an algebraic residual that is a quadric in m, so its
+ *     sum of squares over every sample is ‖R_e·v(W, h)‖² with R_e the ellipsoid moments
+ *     (ellipsoid_fit.h, 10 terms, O(1));
+ *   - constant vertical component, gᵀ·b = V (constant dip): linear in the products g⊗m and
+ *     g, so its centred sum of squares is ‖T·w(W, h)‖² with T the rotation-step moments
+ *     (cal_rotation_acc.h, 12 terms, O(1); V is eliminated by the centring).
+ * Unknowns (11): the symmetric horizontal block W11, W12 = W21, W22, the vertical couplings
+ * W13, W23, W31, W32, W33, and h (3). F is fixed (it only sets the scale). The horizontal
+ * block is kept symmetric: a rotation about the vertical leaves both conditions unchanged
+ * at level, so it is not fitted (the plane modes' reported figure carries it instead).
+ * Gauss–Newton from the 2-D solution, each block weighted by its own residual RMS, a weak
+ * prior on the vertical terms; every step is a Givens QR of 28 rows (no normal equations).
+ *
+ * Observability: a term is "determined" when the data alone (without the prior) fix it
+ * well enough that its error would move the heading at CAL_DECK_EVAL_TILT_DEG of tilt by
+ * less than CAL_DECK_TERM_MAX_DEG. Terms that are not determined are held at their prior
+ * (hz: the value from the expected vertical field, or 0; couplings: 0, W33 = 1) and the
+ * solve is repeated; the result says which were fitted.
+ *
+ * Frames: carrier frame in and out (as cal_plane.h).
+ */
+#ifndef CALIB_CAL_PLANE_DECK_H
+#define CALIB_CAL_PLANE_DECK_H
+
+#include "calib/cal_rotation_acc.h"
+#include "calib/cal_space.h"
+#include "calib/ellipsoid_fit.h"
+#include "calib/vec3.h"
+
+/* The model's tilt limit on a deck: beyond it the small-tilt assumptions of the 2-D start
+ * and of the circle tracker no longer hold. */
+#define CAL_DECK_TILT_LIMIT_DEG 15.0f
+/* A turn whose RMS tilt is below this is a level turn: the 2-D fit alone is used. */
+#define CAL_DECK_MIN_TILT_RMS_DEG 1.0f
+/* Observability test of a term: its heading effect at this tilt... */
+#define CAL_DECK_EVAL_TILT_DEG 10.0f
+/* ... from its data-only standard error must stay below this. */
+#define CAL_DECK_TERM_MAX_DEG 0.05f
+/* Linear acceleration: RMS of the dip residual (fraction of the field, ≈ rad of tilt)
+ * above this makes the attitude unusable (≈ 20 mg across gravity). */
+#define CAL_DECK_MAX_DIP_RMS 0.02f
+#define CAL_DECK_PARAMS 11
+
+/* Where hz came from. */
+enum cal_deck_hz {
+    CAL_DECK_HZ_ZERO = 0,      /* not determined, no expected field: 0 */
+    CAL_DECK_HZ_EXPECTED = 1,  /* not determined: from the expected vertical field */
+    CAL_DECK_HZ_FITTED = 2,    /* determined by the tilts of the turn */
+};
+
+struct cal_deck_info {
+    int used;                 /* 1: the attitude-aware fit ran (turn tilted enough) */
+    enum cal_deck_hz hz_source;
+    int couplings_fitted;     /* how many of W13, W23, W31, W32, W33 were determined (0-5) */
+    float hz_std_ut;          /* data-only standard error of hz */
+    float tilt_rms_deg;       /* RMS tilt of the turn */
+    float tilt_max_deg;       /* largest tilt of the turn */
+    float dip_rms;            /* RMS dip residual / field after the fit */
+    float heading_sigma_deg;  /* 1-σ RMS heading error from the covariance, level and tilted */
+};
+
+/* Refine a PLANE_CIRCLE result (io: from cal_plane_circle_solve with the deck's tilt limit,
+ * carrier frame, W = [[W2, 0], [0, 1]], h = (h2, hz prior)) with the attitude of every
+ * sample. mag: ellipsoid moments of every used sample (carrier frame); dip: the
+ * rotation-step moments of the same samples (carrier frame, gated |a|); mag_ut/acc_g: the
+ * n retained points (coverage and residual). hz_prior_known: io's hz comes from the
+ * expected field. tilt_rms_deg / tilt_max_deg: the turn's tilt. max_residual_pct: the
+ * residual limit (of the field). Returns CAL_OK (io updated, info filled), NOT_LEVEL (the
+ * dip residual says the attitude is disturbed by linear acceleration), RESIDUAL_TOO_LARGE,
+ * POOR_COVERAGE (gap above max_gap_deg), NUMERICAL, TOO_FEW_POINTS. On failure io keeps
+ * its parameters and io->quality.reason is set. Stack ~2 KB; O(iterations · 11²·28). */
+enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const struct cal_rotation_acc *dip,
+                                      const vec3f_t *mag_ut, const vec3f_t *acc_g, int n, int hz_prior_known,
+                                      float tilt_rms_deg, float tilt_max_deg, float max_residual_pct,
+                                      float max_gap_deg, struct cal_result *io, struct cal_deck_info *info);
+
+#endif /* CALIB_CAL_PLANE_DECK_H */

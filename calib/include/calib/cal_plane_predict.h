@@ -1,0 +1,38 @@
+/*
+ * cal_plane_predict.h — the largest heading error a plane calibration should be expected
+ * to leave (the figure CAL,RESULT reports and the record stores), from three parts:
+ *   - the fit's own 1-σ RMS heading error (noise and residual misfit through the fit:
+ *     the covariance of the rolling-deck fit, or the 2-D fit's residual figure), times
+ *     CAL_PREDICT_MAX_FACTOR, as the space modes do;
+ *   - the rotation about the vertical that no plane fit can see: both conditions it uses
+ *     (constant horizontal magnitude; constant vertical component) hold for R_z(α)·W as
+ *     well as for W, so an asymmetric soft iron leaves a constant heading offset α. The
+ *     fit cannot measure α; the figure assumes the asymmetric part of an installation's
+ *     soft iron is CAL_PLANE_ROT_PER_ANISOTROPY of its anisotropy (largest/smallest axis
+ *     of the fitted horizontal correction, minus 1): α = that × (ratio − 1) rad;
+ *   - coverage: a turn with a heading gap g leaves the ellipse less pinned down in the
+ *     gap; the 2-D figure grows by 1/(1 − g/360)² (a full turn: × 1).
+ * The parts are combined in quadrature. O(1).
+ */
+#ifndef CALIB_CAL_PLANE_PREDICT_H
+#define CALIB_CAL_PLANE_PREDICT_H
+
+#include "calib/onsite_correction.h"
+#include "calib/vec3.h"
+
+/* Assumed asymmetric share of the horizontal soft iron (an in-plane rotation of
+ * 0.13° for the seed-like iron's 9 % anisotropy). */
+#define CAL_PLANE_ROT_PER_ANISOTROPY 0.025f
+
+/* Rotation term alone (deg) for the carrier-frame correction w (its horizontal block). */
+float cal_plane_rotation_term_deg(const mat3f_t *w);
+
+/* The reported figure (deg) from the fit's 1-σ RMS heading error sigma_deg, the correction
+ * w and the largest heading gap of the points (deg, 0..360). NAN when sigma is not finite. */
+float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap_deg);
+
+/* Largest gap (deg) between the headings of n points (carrier frame, mag_ut/acc_g)
+ * through the carrier-frame correction p, levelled. O(n²) compares, n <= 64. */
+float cal_plane_heading_gap_deg(const struct onsite_params *p, const vec3f_t *mag_ut, const vec3f_t *acc_g, int n);
+
+#endif /* CALIB_CAL_PLANE_PREDICT_H */

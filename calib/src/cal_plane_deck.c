@@ -1,0 +1,467 @@
+/* Attitude-aware plane fit on a rolling deck (cal_plane_deck.h). */
+#include "calib/cal_plane_deck.h"
+#include "calib/angles.h"
+#include "calib/attitude.h"
+#include "calib/cal_coverage.h"
+#include "calib/cal_plane.h"
+#include "calib/linalg.h"
+
+#include <math.h>
+#include <string.h>
+
+#define NP CAL_DECK_PARAMS
+#define N_MAG ELLIPSOID_TERMS
+#define N_DIP CAL_ROTATION_ACC_TERMS
+#define NCOL (NP + 1)
+#define GN_ITER 8
+#define FD_STEP 1e-3f
+/* Weak prior (1 σ) on the vertical couplings and W33, and on hz (units of the scale). */
+#define PRIOR_SIGMA_W 0.1f
+#define PRIOR_SIGMA_HZ 0.5f
+/* Weight of a prior that holds a term that is not determined. */
+#define HOLD_WEIGHT 1e4f
+#define SIGMA_FLOOR_UT 1e-3f
+
+/* θ: W11, W12 (= W21), W22, W13, W23, W31, W32, W33, h/s (3). */
+enum { T_W11, T_W12, T_W22, T_W13, T_W23, T_W31, T_W32, T_W33, T_HX, T_HY, T_HZ };
+
+struct problem {
+    const struct ellipsoid_acc *mag;
+    const struct cal_rotation_acc *dip;
+    float field_ut;          /* F: fixes the scale */
+    float s;                 /* unit of h in θ (the ellipsoid scale) */
+    float wm, wd;            /* block weights: 1 / residual RMS (µT) */
+    float prior[NP];
+    float prior_w[NP];       /* 1/σ of the prior; 0: none */
+};
+
+static void unpack(const struct problem *p, const float *t, mat3f_t *w, vec3f_t *h)
+{
+    *w = (mat3f_t){{{t[T_W11], t[T_W12], t[T_W13]}, {t[T_W12], t[T_W22], t[T_W23]}, {t[T_W31], t[T_W32], t[T_W33]}}};
+    *h = vec3f(p->s * t[T_HX], p->s * t[T_HY], p->s * t[T_HZ]);
+}
+
+/* out = R·v for a packed upper triangle of n columns. */
+static void tri_mul(const float *r, int n, const float *v, float *out)
+{
+    for (int i = 0; i < n; i++) {
+        float acc = 0.0f;
+        for (int j = i; j < n; j++) {
+            acc += r[linalg_tri_index(n, i, j)] * v[j];
+        }
+        out[i] = acc;
+    }
+}
+
+/* Magnitude block: R_e·v with v the quadric (|W(m − h)|² − F²)/(2F) in u = (m − c0)/se
+ * (µT per sample, ≈ the error of |b|). */
+static void mag_block(const struct problem *p, const float *t, float *out)
+{
+    mat3f_t w;
+    vec3f_t h;
+    unpack(p, t, &w, &h);
+    const float se = p->mag->scale_ut;
+    vec3f_t e = vec3f_scale(vec3f_sub(h, p->mag->centre_ut), 1.0f / se);
+    mat3f_t wt = mat3f_transpose(&w);
+    mat3f_t q = mat3f_mul(&wt, &w);
+    vec3f_t qe = mat3f_mul_vec(&q, e);
+    float k = se * se / (2.0f * p->field_ut);
+    float v[N_MAG] = {q.m[0][0], q.m[1][1], q.m[2][2], q.m[0][1], q.m[0][2], q.m[1][2], -qe.x, -qe.y, -qe.z,
+                      vec3f_dot(e, qe) - p->field_ut * p->field_ut / (se * se)};
+    for (int i = 0; i < N_MAG; i++) {
+        v[i] *= k;
+    }
+    tri_mul(p->mag->r, N_MAG, v, out);
+}
+
+/* Dip block: T·w with w the coefficients of gᵀ·W·(m − h) on [g⊗u, g] (µT; V centred out). */
+static void dip_block(const struct problem *p, const float *t, float *out)
+{
+    mat3f_t w;
+    vec3f_t h;
+    unpack(p, t, &w, &h);
+    const float sd = p->dip->scale_ut;
+    vec3f_t k = mat3f_mul_vec(&w, vec3f_sub(p->dip->centre_ut, h));
+    float c[N_DIP];
+    for (int j = 0; j < 3; j++) {
+        for (int i = 0; i < 3; i++) {
+            c[3 * j + i] = sd * w.m[j][i];
+        }
+    }
+    c[9] = k.x;
+    c[10] = k.y;
+    c[11] = k.z;
+    tri_mul(p->dip->r, N_DIP, c, out);
+}
+
+static float sumsq(const float *v, int n)
+{
+    float s = 0.0f;
+    for (int i = 0; i < n; i++) {
+        s += v[i] * v[i];
+    }
+    return s;
+}
+
+/* Block RMS per sample (µT) at θ. */
+static void block_rms(const struct problem *p, const float *t, float *rms_mag, float *rms_dip)
+{
+    float rm[N_MAG], rd[N_DIP];
+    mag_block(p, t, rm);
+    dip_block(p, t, rd);
+    *rms_mag = sqrtf(sumsq(rm, N_MAG) / (float)p->mag->count);
+    *rms_dip = sqrtf(sumsq(rd, N_DIP) / (float)(p->dip->count > 1 ? p->dip->count - 1 : 1));
+}
+
+/* Fold the weighted data rows (and, with priors, the prior rows) at θ into a packed
+ * NCOL-column triangle: columns 0..NP-1 the Jacobian, column NP the residual. */
+static void build(const struct problem *p, const float *t, int with_priors, float *tri)
+{
+    float r0m[N_MAG], r0d[N_DIP];
+    float jm[NP][N_MAG], jd[NP][N_DIP];
+    mag_block(p, t, r0m);
+    dip_block(p, t, r0d);
+    for (int k = 0; k < NP; k++) {
+        float tp[NP], tm[NP], a[N_DIP], b[N_DIP];
+        memcpy(tp, t, sizeof tp);
+        memcpy(tm, t, sizeof tm);
+        tp[k] += FD_STEP;
+        tm[k] -= FD_STEP;
+        mag_block(p, tp, a);
+        mag_block(p, tm, b);
+        for (int i = 0; i < N_MAG; i++) {
+            jm[k][i] = (a[i] - b[i]) / (2.0f * FD_STEP);
+        }
+        dip_block(p, tp, a);
+        dip_block(p, tm, b);
+        for (int i = 0; i < N_DIP; i++) {
+            jd[k][i] = (a[i] - b[i]) / (2.0f * FD_STEP);
+        }
+    }
+    memset(tri, 0, sizeof(float) * (NCOL * (NCOL + 1) / 2));
+    float row[NCOL];
+    for (int i = 0; i < N_MAG; i++) {
+        for (int k = 0; k < NP; k++) {
+            row[k] = p->wm * jm[k][i];
+        }
+        row[NP] = p->wm * r0m[i];
+        linalg_qr_add_row(tri, NCOL, row);
+    }
+    for (int i = 0; i < N_DIP; i++) {
+        for (int k = 0; k < NP; k++) {
+            row[k] = p->wd * jd[k][i];
+        }
+        row[NP] = p->wd * r0d[i];
+        linalg_qr_add_row(tri, NCOL, row);
+    }
+    if (!with_priors) {
+        return;
+    }
+    for (int k = 0; k < NP; k++) {
+        if (p->prior_w[k] > 0.0f) {
+            memset(row, 0, sizeof row);
+            row[k] = p->prior_w[k];
+            row[NP] = p->prior_w[k] * (t[k] - p->prior[k]);
+            linalg_qr_add_row(tri, NCOL, row);
+        }
+    }
+}
+
+/* Inverse of the NP×NP leading upper triangle (row-major, upper). Returns -1 on a zero
+ * pivot. */
+static int tri_inverse(const float *tri, float inv[NP][NP])
+{
+    memset(inv, 0, sizeof(float) * NP * NP);
+    for (int j = NP - 1; j >= 0; j--) {
+        float d = tri[linalg_tri_index(NCOL, j, j)];
+        if (!(fabsf(d) > 1e-20f)) {
+            return -1;
+        }
+        inv[j][j] = 1.0f / d;
+        for (int i = j - 1; i >= 0; i--) {
+            float s = 0.0f;
+            for (int k = i + 1; k <= j; k++) {
+                s += tri[linalg_tri_index(NCOL, i, k)] * inv[k][j];
+            }
+            inv[i][j] = -s / tri[linalg_tri_index(NCOL, i, i)];
+        }
+    }
+    return 0;
+}
+
+/* Gauss–Newton with the current priors. Returns 0, or -1 on a non-finite step. */
+static int gauss_newton(struct problem *p, float *t, int iterations)
+{
+    float tri[NCOL * (NCOL + 1) / 2];
+    for (int it = 0; it < iterations; it++) {
+        float rm, rd;
+        block_rms(p, t, &rm, &rd);
+        p->wm = 1.0f / fmaxf(rm, SIGMA_FLOOR_UT);
+        p->wd = 1.0f / fmaxf(rd, SIGMA_FLOOR_UT);
+        build(p, t, 1, tri);
+        float delta[NP];
+        float big = 0.0f;
+        for (int i = NP - 1; i >= 0; i--) {
+            float s = -tri[linalg_tri_index(NCOL, i, NP)];
+            for (int k = i + 1; k < NP; k++) {
+                s -= tri[linalg_tri_index(NCOL, i, k)] * delta[k];
+            }
+            float d = tri[linalg_tri_index(NCOL, i, i)];
+            delta[i] = (fabsf(d) > 1e-20f) ? s / d : 0.0f;
+            if (!isfinite(delta[i])) {
+                return -1;
+            }
+            big = fmaxf(big, fabsf(delta[i]));
+        }
+        for (int k = 0; k < NP; k++) {
+            t[k] += delta[k];
+        }
+        if (big < 1e-6f) {
+            break;
+        }
+    }
+    return 0;
+}
+
+/* Standard errors (from the triangle built at θ) into sd[]; INFINITY where singular. */
+static void std_errors(const struct problem *p, const float *t, int with_priors, float *sd, float cov[NP][NP])
+{
+    float tri[NCOL * (NCOL + 1) / 2];
+    float inv[NP][NP];
+    build(p, t, with_priors, tri);
+    if (tri_inverse(tri, inv) != 0) {
+        for (int k = 0; k < NP; k++) {
+            sd[k] = INFINITY;
+        }
+        return;
+    }
+    for (int i = 0; i < NP; i++) {
+        float s = 0.0f;
+        for (int k = 0; k < NP; k++) {
+            s += inv[i][k] * inv[i][k];
+        }
+        sd[i] = sqrtf(s);
+        if (cov) {
+            for (int j = 0; j < NP; j++) {
+                float c = 0.0f;
+                for (int k = 0; k < NP; k++) {
+                    c += inv[i][k] * inv[j][k];
+                }
+                cov[i][j] = c;
+            }
+        }
+    }
+}
+
+/* R_nc = Rz(ψ)·Ry(θ)·Rx(φ) (carrier → NED), angles in rad. */
+static mat3f_t carrier_to_ned(float psi, float th, float ph)
+{
+    float cp = cosf(psi), sp = sinf(psi), ct = cosf(th), st = sinf(th), cf = cosf(ph), sf = sinf(ph);
+    return (mat3f_t){{{cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf},
+                      {sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf},
+                      {-st, ct * sf, ct * cf}}};
+}
+
+static float heading_with(const struct problem *p, const float *t, vec3f_t m, vec3f_t g)
+{
+    mat3f_t w;
+    vec3f_t h;
+    unpack(p, t, &w, &h);
+    struct attitude att;
+    attitude_compute(g, mat3f_mul_vec(&w, vec3f_sub(m, h)), &att);
+    return att.heading_deg;
+}
+
+/* 1-σ RMS heading error over 12 headings at level, at +tilt roll and at +tilt pitch,
+ * propagated from cov (θ units) by central differences of the heading. */
+static float heading_sigma_deg(const struct problem *p, const float *t, float cov[NP][NP], float horiz_ut,
+                               float vert_ut, float tilt_deg)
+{
+    mat3f_t w, winv;
+    vec3f_t h;
+    unpack(p, t, &w, &h);
+    if (!mat3f_inverse(&w, &winv, 1e-6f)) {
+        return NAN;
+    }
+    float ss = 0.0f;
+    int count = 0;
+    for (int set = 0; set < 3; set++) {
+        float th = (set == 2) ? tilt_deg * RAD_PER_DEG : 0.0f;
+        float ph = (set == 1) ? tilt_deg * RAD_PER_DEG : 0.0f;
+        for (int k = 0; k < 12; k++) {
+            mat3f_t rnc = carrier_to_ned((float)k * 30.0f * RAD_PER_DEG, th, ph);
+            vec3f_t b = mat3f_tmul_vec(&rnc, vec3f(horiz_ut, 0.0f, vert_ut));
+            vec3f_t g = mat3f_tmul_vec(&rnc, vec3f(0.0f, 0.0f, 1.0f));
+            vec3f_t m = vec3f_add(mat3f_mul_vec(&winv, b), h);
+            float grad[NP];
+            for (int j = 0; j < NP; j++) {
+                float tp[NP], tm[NP];
+                memcpy(tp, t, sizeof tp);
+                memcpy(tm, t, sizeof tm);
+                tp[j] += FD_STEP;
+                tm[j] -= FD_STEP;
+                grad[j] = angle_wrap_180(heading_with(p, tp, m, g) - heading_with(p, tm, m, g)) / (2.0f * FD_STEP);
+            }
+            float var = 0.0f;
+            for (int i = 0; i < NP; i++) {
+                for (int j = 0; j < NP; j++) {
+                    var += grad[i] * cov[i][j] * grad[j];
+                }
+            }
+            ss += fmaxf(var, 0.0f);
+            count++;
+        }
+    }
+    return sqrtf(ss / (float)count);
+}
+
+/* Data-only determination: the heading effect of one standard error at the test tilt. */
+static int determined(float std_theta, float effect_ut_per_unit, float horiz_ut)
+{
+    float effect_rad = std_theta * effect_ut_per_unit * sinf(CAL_DECK_EVAL_TILT_DEG * RAD_PER_DEG) / horiz_ut;
+    return isfinite(effect_rad) && effect_rad * DEG_PER_RAD <= CAL_DECK_TERM_MAX_DEG;
+}
+
+static enum cal_reason fail(struct cal_result *io, enum cal_reason why)
+{
+    io->quality.reason = why;
+    return why;
+}
+
+enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const struct cal_rotation_acc *dip,
+                                      const vec3f_t *mag_ut, const vec3f_t *acc_g, int n, int hz_prior_known,
+                                      float tilt_rms_deg, float tilt_max_deg, float max_residual_pct,
+                                      float max_gap_deg, struct cal_result *io, struct cal_deck_info *info)
+{
+    memset(info, 0, sizeof *info);
+    info->hz_source = hz_prior_known ? CAL_DECK_HZ_EXPECTED : CAL_DECK_HZ_ZERO;
+    info->tilt_rms_deg = tilt_rms_deg;
+    info->tilt_max_deg = tilt_max_deg;
+    info->hz_std_ut = INFINITY;
+    info->dip_rms = NAN;
+    info->heading_sigma_deg = NAN;
+    if (mag->count < 2 * NP || dip->count < 2 * NP || n < 5 || n > CAL_POINT_BUFFER_MAX) {
+        return fail(io, CAL_FAIL_TOO_FEW_POINTS);
+    }
+    info->used = 1;
+    /* Start: the 2-D solution; F from its horizontal field and the mean vertical. */
+    const float horiz0 = io->quality.field_ut;
+    float vz = 0.0f;
+    for (int i = 0; i < n; i++) {
+        struct attitude att;
+        attitude_compute(acc_g[i], vec3f_sub(mag_ut[i], io->hard_iron_ut), &att);
+        vz += att.level_mag.z;
+    }
+    vz /= (float)n;
+    struct problem p;
+    memset(&p, 0, sizeof p);
+    p.mag = mag;
+    p.dip = dip;
+    p.field_ut = sqrtf(horiz0 * horiz0 + vz * vz);
+    p.s = mag->scale_ut;
+    if (!(p.field_ut > 1.0f) || !isfinite(p.field_ut)) {
+        return fail(io, CAL_FAIL_NUMERICAL);
+    }
+    const mat3f_t *w0 = &io->soft_w;
+    float t[NP] = {w0->m[0][0], 0.5f * (w0->m[0][1] + w0->m[1][0]), w0->m[1][1], 0.0f, 0.0f, 0.0f, 0.0f, 1.0f,
+                   io->hard_iron_ut.x / p.s, io->hard_iron_ut.y / p.s, io->hard_iron_ut.z / p.s};
+    for (int k = T_W13; k <= T_W33; k++) {
+        p.prior[k] = (k == T_W33) ? 1.0f : 0.0f;
+        p.prior_w[k] = 1.0f / PRIOR_SIGMA_W;
+    }
+    p.prior[T_HZ] = t[T_HZ];
+    p.prior_w[T_HZ] = 1.0f / PRIOR_SIGMA_HZ;
+    const float weak_w[NP] = {0, 0, 0, 1.0f / PRIOR_SIGMA_W, 1.0f / PRIOR_SIGMA_W, 1.0f / PRIOR_SIGMA_W,
+                              1.0f / PRIOR_SIGMA_W, 1.0f / PRIOR_SIGMA_W, 0, 0, 1.0f / PRIOR_SIGMA_HZ};
+    if (gauss_newton(&p, t, GN_ITER) != 0) {
+        return fail(io, CAL_FAIL_NUMERICAL);
+    }
+    /* What the data alone determine; hold the rest at the prior and solve again. */
+    float sd[NP];
+    std_errors(&p, t, 0, sd, NULL);
+    int hold = 0;
+    info->hz_std_ut = sd[T_HZ] * p.s;
+    if (!determined(sd[T_HZ], p.s, horiz0)) {
+        p.prior_w[T_HZ] = HOLD_WEIGHT;
+        hold = 1;
+    } else {
+        info->hz_source = CAL_DECK_HZ_FITTED;
+    }
+    for (int k = T_W13; k <= T_W33; k++) {
+        if (determined(sd[k], p.field_ut, horiz0)) {
+            info->couplings_fitted++;
+        } else {
+            p.prior_w[k] = HOLD_WEIGHT;
+            hold = 1;
+        }
+    }
+    if (hold) {
+        /* From the prior again for the held terms (the free solve may have wandered). */
+        for (int k = 0; k < NP; k++) {
+            if (p.prior_w[k] >= HOLD_WEIGHT) {
+                t[k] = p.prior[k];
+            }
+        }
+        if (gauss_newton(&p, t, GN_ITER) != 0) {
+            return fail(io, CAL_FAIL_NUMERICAL);
+        }
+    }
+    mat3f_t w;
+    vec3f_t h;
+    unpack(&p, t, &w, &h);
+    float rm, rd;
+    block_rms(&p, t, &rm, &rd);
+    info->dip_rms = rd / p.field_ut;
+    if (!(info->dip_rms <= CAL_DECK_MAX_DIP_RMS)) {
+        return fail(io, CAL_FAIL_NOT_LEVEL);   /* linear acceleration: the tilt is unusable */
+    }
+    /* Retained points through the correction, levelled: horizontal field, its residual,
+     * the vertical component, the headings' coverage. */
+    vec3f_t level[CAL_POINT_BUFFER_MAX];
+    float hsum = 0.0f, vsum = 0.0f;
+    for (int i = 0; i < n; i++) {
+        struct attitude att;
+        attitude_compute(acc_g[i], mat3f_mul_vec(&w, vec3f_sub(mag_ut[i], h)), &att);
+        level[i] = att.level_mag;
+        hsum += hypotf(att.level_mag.x, att.level_mag.y);
+        vsum += att.level_mag.z;
+    }
+    float horiz = hsum / (float)n, vert = vsum / (float)n;
+    float ss = 0.0f;
+    for (int i = 0; i < n; i++) {
+        float r = hypotf(level[i].x, level[i].y) - horiz;
+        ss += r * r;
+    }
+    struct cal_quality *q = &io->quality;
+    q->residual_rms_ut = sqrtf(ss / (float)n);
+    q->residual_pct = 100.0f * q->residual_rms_ut / horiz;
+    if (!(q->residual_pct <= max_residual_pct)) {
+        return fail(io, CAL_FAIL_RESIDUAL_TOO_LARGE);
+    }
+    struct ellipse_solution ident = {0.0f, 0.0f, {{1.0f, 0.0f}, {0.0f, 1.0f}}, horiz, 1.0f, 0.0f};
+    float gap;
+    q->coverage_pct = cal_plane_coverage_pct(&ident, level, n, &gap);
+    if (!(gap <= max_gap_deg)) {
+        return fail(io, CAL_FAIL_POOR_COVERAGE);
+    }
+    struct onsite_params params;
+    onsite_params_from_hard_soft(&params, &w, h);
+    if (!onsite_params_valid(&params)) {
+        return fail(io, CAL_FAIL_NUMERICAL);
+    }
+    /* Covariance for the prediction: the weak priors only, so a held term carries the
+     * uncertainty of its prior into the tilted attitudes. */
+    float cov[NP][NP];
+    memcpy(p.prior_w, weak_w, sizeof weak_w);
+    std_errors(&p, t, 1, sd, cov);
+    float tilt_eval = fminf(fmaxf(tilt_max_deg, 0.0f), CAL_DECK_TILT_LIMIT_DEG);
+    info->heading_sigma_deg = heading_sigma_deg(&p, t, cov, horiz, vert, tilt_eval);
+    io->params = params;
+    io->soft_w = w;
+    io->hard_iron_ut = h;
+    q->field_ut = horiz;
+    q->dip_deg = atan2f(vert, horiz) * DEG_PER_RAD;
+    q->heading_error_deg = info->heading_sigma_deg;
+    q->reason = CAL_OK;
+    return CAL_OK;
+}

@@ -1,0 +1,50 @@
+/* Reported heading error of the plane modes (cal_plane_predict.h). */
+#include "calib/cal_plane_predict.h"
+#include "calib/angles.h"
+#include "calib/attitude.h"
+#include "calib/cal_coverage.h"
+#include "calib/cal_plane.h"
+#include "calib/cal_quality.h"
+
+#include <math.h>
+
+float cal_plane_rotation_term_deg(const mat3f_t *w)
+{
+    /* Eigenvalues of the symmetric part of the horizontal block. */
+    float a = w->m[0][0], d = w->m[1][1], b = 0.5f * (w->m[0][1] + w->m[1][0]);
+    float mean = 0.5f * (a + d), half = hypotf(0.5f * (a - d), b);
+    float lo = mean - half, hi = mean + half;
+    if (!(lo > 0.0f) || !isfinite(hi)) {
+        return NAN;
+    }
+    return CAL_PLANE_ROT_PER_ANISOTROPY * (hi / lo - 1.0f) * DEG_PER_RAD;
+}
+
+float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap_deg)
+{
+    float rot = cal_plane_rotation_term_deg(w);
+    if (!isfinite(sigma_deg) || !isfinite(rot)) {
+        return NAN;
+    }
+    float g = fminf(fmaxf(max_gap_deg, 0.0f), 300.0f) / 360.0f;
+    float fit = CAL_PREDICT_MAX_FACTOR * sigma_deg / ((1.0f - g) * (1.0f - g));
+    return sqrtf(fit * fit + rot * rot);
+}
+
+float cal_plane_heading_gap_deg(const struct onsite_params *p, const vec3f_t *mag_ut, const vec3f_t *acc_g, int n)
+{
+    vec3f_t level[CAL_POINT_BUFFER_MAX];
+    n = (n > CAL_POINT_BUFFER_MAX) ? CAL_POINT_BUFFER_MAX : n;
+    if (n < 2) {
+        return 360.0f;
+    }
+    for (int i = 0; i < n; i++) {
+        struct attitude att;
+        attitude_compute(acc_g[i], onsite_apply(p, mag_ut[i]), &att);
+        level[i] = att.level_mag;
+    }
+    struct ellipse_solution ident = {0.0f, 0.0f, {{1.0f, 0.0f}, {0.0f, 1.0f}}, 1.0f, 1.0f, 0.0f};
+    float gap = 360.0f;
+    (void)cal_plane_coverage_pct(&ident, level, n, &gap);
+    return gap;
+}
