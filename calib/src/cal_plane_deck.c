@@ -413,7 +413,7 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
     block_rms(&p, t, &rm, &rd);
     info->dip_rms = rd / p.field_ut;
     if (!(info->dip_rms <= CAL_DECK_MAX_DIP_RMS)) {
-        return fail(io, CAL_FAIL_NOT_LEVEL);   /* linear acceleration: the tilt is unusable */
+        return fail(io, CAL_FAIL_ACCELERATION);   /* the tilt is unusable */
     }
     /* Retained points through the correction, levelled: horizontal field, its residual,
      * the vertical component, the headings' coverage. */

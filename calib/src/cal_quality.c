@@ -8,6 +8,7 @@ static const char *const reason_names[CAL_REASON_COUNT] = {
     "OK", "TOO_FEW_POINTS", "COPLANAR", "NOT_ELLIPSOID", "FIELD_IMPLAUSIBLE",
     "RESIDUAL_TOO_LARGE", "SOFT_IRON_IMPLAUSIBLE", "NUMERICAL", "POOR_COVERAGE",
     "NOT_LEVEL", "INVALID_INPUT", "INCOMPLETE_TURN", "TOO_FAST",
+    "ACCELERATION",
 };
 
 static const char *const reason_advice[CAL_REASON_COUNT] = {
@@ -24,6 +25,7 @@ static const char *const reason_advice[CAL_REASON_COUNT] = {
     "invalid sample or argument",
     "turn the carrier through a full circle before END",
     "turn more slowly: at least 12 samples per revolution",
+    "calibrate in calmer water or nearer the roll centre",
 };
 
 /* Through unsigned: the enum's underlying type differs between ABIs (ARM: unsigned). */

@@ -92,12 +92,12 @@ static enum cal_reason circle_solve(struct cal_session *s)
         /* The 2-D fit is only the start: the tilts blur it until the deck fit runs. */
         opt.tilt_limit_deg = CAL_DECK_TILT_LIMIT_DEG;
         opt.max_residual_pct = CAL_DECK_START_MAX_RESIDUAL_PCT;
-        opt.circle_max_gap_deg = CAL_DECK_MAX_GAP_DEG;
+        opt.circle_max_gap_deg = CAL_DECK_START_MAX_GAP_DEG;
     }
     enum cal_reason why = cal_plane_circle_solve(&s->plane_acc, p->mag_ut, p->acc_g, p->n, &opt, &s->result);
     if (why == CAL_OK && deck) {
         why = cal_plane_deck_refine(&s->acc, &s->rot_acc, p->mag_ut, p->acc_g, p->n, opt.expected_field_ut > 0.0f,
-                                    tilt_rms_deg, t->tilt_max_deg, max_residual_pct, opt.circle_max_gap_deg,
+                                    tilt_rms_deg, t->tilt_max_deg, max_residual_pct, CAL_DECK_MAX_GAP_DEG,
                                     &s->result, &s->deck);
     }
     return why;

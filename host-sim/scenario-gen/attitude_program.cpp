@@ -46,14 +46,15 @@ void apply_wobble(const Wobble &w, double t_s, Attitude &a, Eigen::Vector3d &lin
                                                 std::sin(om * 1.51 * tau));
 }
 
-// Rolling deck: roll and pitch sines, sway/surge acceleration, all zero when it starts.
+// Rolling deck: roll and pitch sines, surge/sway acceleration, all zero when it starts.
 void apply_deck(const Deck &k, double t_s, Attitude &a, Eigen::Vector3d &lin_acc_mg)
 {
     const double tau = t_s - k.t_on_s;
     const double om_r = 2.0 * kPi * k.roll_hz, om_p = 2.0 * kPi * k.pitch_hz;
     a.roll_deg += k.roll_amp_deg * std::sin(om_r * tau);
     a.pitch_deg += k.pitch_amp_deg * std::sin(om_p * tau);
-    lin_acc_mg += k.lin_acc_mg * Eigen::Vector3d(std::sin(om_p * tau), std::sin(om_r * tau), 0.0);
+    // Wave-driven surge and sway: not in step with the roll and pitch.
+    lin_acc_mg += k.lin_acc_mg * Eigen::Vector3d(std::sin(1.37 * om_p * tau), std::sin(1.61 * om_r * tau), 0.0);
 }
 
 }  // namespace

@@ -28,8 +28,8 @@ struct Wobble {
 };
 
 // A ship's rolling deck added on top of the programmed attitude (0 amplitudes = off):
-// roll and pitch sines, and a sway/surge acceleration (NED x at the pitch frequency, y at
-// the roll frequency) for a compass away from the roll centre.
+// roll and pitch sines, and a wave-driven surge/sway acceleration (NED x at 1.37 × the
+// pitch frequency, y at 1.61 × the roll frequency).
 struct Deck {
     double roll_amp_deg = 0.0;
     double roll_hz = 0.0;

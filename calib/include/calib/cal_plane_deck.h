@@ -74,8 +74,8 @@ struct cal_deck_info {
  * rotation-step moments of the same samples (carrier frame, gated |a|); mag_ut/acc_g: the
  * n retained points (coverage and residual). hz_prior_known: io's hz comes from the
  * expected field. tilt_rms_deg / tilt_max_deg: the turn's tilt. max_residual_pct: the
- * residual limit (of the field). Returns CAL_OK (io updated, info filled), NOT_LEVEL (the
- * dip residual says the attitude is disturbed by linear acceleration), RESIDUAL_TOO_LARGE,
+ * residual limit (of the field). Returns CAL_OK (io updated, info filled), ACCELERATION
+ * (the dip residual says the attitude is disturbed by linear acceleration), RESIDUAL_TOO_LARGE,
  * POOR_COVERAGE (gap above max_gap_deg), NUMERICAL, TOO_FEW_POINTS. On failure io keeps
  * its parameters and io->quality.reason is set. Stack ~2 KB; O(iterations · 11²·28). */
 enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const struct cal_rotation_acc *dip,

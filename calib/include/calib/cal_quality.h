@@ -22,6 +22,7 @@ enum cal_reason {
     CAL_FAIL_INVALID_INPUT,        /* NaN/inf or absurd sample, bad arguments */
     CAL_FAIL_INCOMPLETE_TURN,      /* plane circle ended before a full 360° turn */
     CAL_FAIL_TOO_FAST,             /* turned too fast for the sample rate */
+    CAL_FAIL_ACCELERATION,         /* plane circle on a deck: linear acceleration spoils the tilt */
     CAL_REASON_COUNT
 };
 

@@ -53,9 +53,11 @@ enum cal_session_state {
 #define CAL_PROGRESS_PERIOD_US 1000000u
 /* Plane circle: more than this share of samples too tilted fails the turn. */
 #define CAL_PLANE_MAX_BAD_SHARE 0.2f
-/* Plane circle on a rolling deck: the 2-D start's residual limit (% of the field; the
- * deck fit then applies the usual one). */
+/* Plane circle on a rolling deck: the 2-D start's residual limit (% of the field) and
+ * heading gap; the deck fit then applies the usual residual limit and the gap below, after
+ * it has judged the attitude (linear acceleration blurs the start most). */
 #define CAL_DECK_START_MAX_RESIDUAL_PCT 10.0f
+#define CAL_DECK_START_MAX_GAP_DEG 360.0f
 /* ... and the largest heading gap of the retained points: they are taken by field step,
  * which the roll triggers too, so they are less even than on a level turn (the turn
  * itself is checked by the tracker; every sample is in the moments). */
