@@ -22,8 +22,10 @@
 #define HOLD_WEIGHT 1e4f
 #define SIGMA_FLOOR_UT 1e-3f
 
-/* θ: W11, W12 (= W21), W22, W13, W23, W31, W32, W33, h/s (3). */
-enum { T_W11, T_W12, T_W22, T_W13, T_W23, T_W31, T_W32, T_W33, T_HX, T_HY, T_HZ };
+/* θ: W11, W12, W21, W22, W13, W23, W31, W32, W33, h/s (3). */
+enum { T_W11, T_W12, T_W21, T_W22, T_W13, T_W23, T_W31, T_W32, T_W33, T_HX, T_HY, T_HZ };
+/* Weak prior (1 σ, rad) on the rotation about the vertical, (W12 − W21)/2. */
+#define PRIOR_SIGMA_ROT 0.05f
 
 struct problem {
     const struct ellipsoid_acc *mag;
@@ -33,11 +35,12 @@ struct problem {
     float wm, wd;            /* block weights: 1 / residual RMS (µT) */
     float prior[NP];
     float prior_w[NP];       /* 1/σ of the prior; 0: none */
+    float rot_w;             /* 1/σ of the prior W12 = W21 (no rotation about the vertical) */
 };
 
 static void unpack(const struct problem *p, const float *t, mat3f_t *w, vec3f_t *h)
 {
-    *w = (mat3f_t){{{t[T_W11], t[T_W12], t[T_W13]}, {t[T_W12], t[T_W22], t[T_W23]}, {t[T_W31], t[T_W32], t[T_W33]}}};
+    *w = (mat3f_t){{{t[T_W11], t[T_W12], t[T_W13]}, {t[T_W21], t[T_W22], t[T_W23]}, {t[T_W31], t[T_W32], t[T_W33]}}};
     *h = vec3f(p->s * t[T_HX], p->s * t[T_HY], p->s * t[T_HZ]);
 }
 
@@ -164,6 +167,13 @@ static void build(const struct problem *p, const float *t, int with_priors, floa
             row[NP] = p->prior_w[k] * (t[k] - p->prior[k]);
             linalg_qr_add_row(tri, NCOL, row);
         }
+    }
+    if (p->rot_w > 0.0f) {
+        memset(row, 0, sizeof row);
+        row[T_W12] = 0.5f * p->rot_w;
+        row[T_W21] = -0.5f * p->rot_w;
+        row[NP] = 0.5f * p->rot_w * (t[T_W12] - t[T_W21]);
+        linalg_qr_add_row(tri, NCOL, row);
     }
 }
 
@@ -363,7 +373,8 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
         return fail(io, CAL_FAIL_NUMERICAL);
     }
     const mat3f_t *w0 = &io->soft_w;
-    float t[NP] = {w0->m[0][0], 0.5f * (w0->m[0][1] + w0->m[1][0]), w0->m[1][1], 0.0f, 0.0f, 0.0f, 0.0f, 1.0f,
+    const float w12 = 0.5f * (w0->m[0][1] + w0->m[1][0]);
+    float t[NP] = {w0->m[0][0], w12, w12, w0->m[1][1], 0.0f, 0.0f, 0.0f, 0.0f, 1.0f,
                    io->hard_iron_ut.x / p.s, io->hard_iron_ut.y / p.s, io->hard_iron_ut.z / p.s};
     for (int k = T_W13; k <= T_W33; k++) {
         p.prior[k] = (k == T_W33) ? 1.0f : 0.0f;
@@ -371,15 +382,26 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
     }
     p.prior[T_HZ] = t[T_HZ];
     p.prior_w[T_HZ] = 1.0f / PRIOR_SIGMA_HZ;
-    const float weak_w[NP] = {0, 0, 0, 1.0f / PRIOR_SIGMA_W, 1.0f / PRIOR_SIGMA_W, 1.0f / PRIOR_SIGMA_W,
-                              1.0f / PRIOR_SIGMA_W, 1.0f / PRIOR_SIGMA_W, 0, 0, 1.0f / PRIOR_SIGMA_HZ};
+    p.rot_w = 1.0f / PRIOR_SIGMA_ROT;
+    float weak_w[NP];
+    memcpy(weak_w, p.prior_w, sizeof weak_w);
     if (gauss_newton(&p, t, GN_ITER) != 0) {
         return fail(io, CAL_FAIL_NUMERICAL);
     }
     /* What the data alone determine; hold the rest at the prior and solve again. */
     float sd[NP];
-    std_errors(&p, t, 0, sd, NULL);
+    float cov[NP][NP];
+    std_errors(&p, t, 0, sd, cov);
     int hold = 0;
+    /* The rotation about the vertical, (W12 − W21)/2: its heading effect is itself. */
+    float rot_var = 0.25f * (cov[T_W12][T_W12] + cov[T_W21][T_W21] - 2.0f * cov[T_W12][T_W21]);
+    float rot_sd_deg = sqrtf(fmaxf(rot_var, 0.0f)) * DEG_PER_RAD;
+    if (isfinite(rot_sd_deg) && rot_sd_deg <= CAL_DECK_TERM_MAX_DEG && isfinite(sd[T_W12])) {
+        info->rotation_fitted = 1;
+    } else {
+        p.rot_w = HOLD_WEIGHT;
+        hold = 1;
+    }
     info->hz_std_ut = sd[T_HZ] * p.s;
     if (!determined(sd[T_HZ], p.s, horiz0)) {
         p.prior_w[T_HZ] = HOLD_WEIGHT;
@@ -401,6 +423,9 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
             if (p.prior_w[k] >= HOLD_WEIGHT) {
                 t[k] = p.prior[k];
             }
+        }
+        if (p.rot_w >= HOLD_WEIGHT) {
+            t[T_W12] = t[T_W21] = 0.5f * (t[T_W12] + t[T_W21]);
         }
         if (gauss_newton(&p, t, GN_ITER) != 0) {
             return fail(io, CAL_FAIL_NUMERICAL);
@@ -427,6 +452,22 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
         vsum += att.level_mag.z;
     }
     float horiz = hsum / (float)n, vert = vsum / (float)n;
+    const float horiz_fit = horiz, vert_fit = vert;   /* at the scale of θ */
+    /* F was fixed from the start's vertical (hz at its prior): a scale only. Rescale so
+     * the horizontal field is the 2-D fit's again (as the level path reports it). */
+    if (horiz > 0.0f && isfinite(horiz)) {
+        float c = horiz0 / horiz;
+        for (int i = 0; i < 3; i++) {
+            for (int j = 0; j < 3; j++) {
+                w.m[i][j] *= c;
+            }
+        }
+        for (int i = 0; i < n; i++) {
+            level[i] = vec3f_scale(level[i], c);
+        }
+        horiz *= c;
+        vert *= c;
+    }
     float ss = 0.0f;
     for (int i = 0; i < n; i++) {
         float r = hypotf(level[i].x, level[i].y) - horiz;
@@ -451,11 +492,11 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
     }
     /* Covariance for the prediction: the weak priors only, so a held term carries the
      * uncertainty of its prior into the tilted attitudes. */
-    float cov[NP][NP];
     memcpy(p.prior_w, weak_w, sizeof weak_w);
+    p.rot_w = info->rotation_fitted ? 1.0f / PRIOR_SIGMA_ROT : HOLD_WEIGHT;   /* held: reported apart */
     std_errors(&p, t, 1, sd, cov);
     float tilt_eval = fminf(fmaxf(tilt_max_deg, 0.0f), CAL_DECK_TILT_LIMIT_DEG);
-    info->heading_sigma_deg = heading_sigma_deg(&p, t, cov, horiz, vert, tilt_eval);
+    info->heading_sigma_deg = heading_sigma_deg(&p, t, cov, horiz_fit, vert_fit, tilt_eval);
     io->params = params;
     io->soft_w = w;
     io->hard_iron_ut = h;

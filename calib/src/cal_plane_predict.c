@@ -20,9 +20,9 @@ float cal_plane_rotation_term_deg(const mat3f_t *w)
     return CAL_PLANE_ROT_PER_ANISOTROPY * (hi / lo - 1.0f) * DEG_PER_RAD;
 }
 
-float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap_deg)
+float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap_deg, int rotation_fitted)
 {
-    float rot = cal_plane_rotation_term_deg(w);
+    float rot = rotation_fitted ? 0.0f : cal_plane_rotation_term_deg(w);
     if (!isfinite(sigma_deg) || !isfinite(rot)) {
         return NAN;
     }

@@ -88,6 +88,7 @@ static enum cal_reason circle_solve(struct cal_session *s)
     s->deck.tilt_max_deg = t->tilt_max_deg;
     s->deck.hz_source = (opt.expected_field_ut > 0.0f) ? CAL_DECK_HZ_EXPECTED : CAL_DECK_HZ_ZERO;
     s->deck.couplings_fitted = 0;
+    s->deck.rotation_fitted = 0;
     if (deck) {
         /* The 2-D fit is only the start: the tilts blur it until the deck fit runs. */
         opt.tilt_limit_deg = CAL_DECK_TILT_LIMIT_DEG;
@@ -169,7 +170,8 @@ enum cal_reason session_plane_solve(struct cal_session *s, const struct compass_
         /* The reported figure: the fit's own error, the unseen rotation, coverage. */
         struct cal_quality *q = &s->result.quality;
         float gap = cal_plane_heading_gap_deg(&s->result.params, p->mag_ut, p->acc_g, p->n);
-        q->heading_error_max_deg = cal_plane_predict_max_deg(q->heading_error_deg, &s->result.params.a, gap);
+        int rot_fitted = (s->mode == ONSITE_PLANE_CIRCLE) && s->deck.used && s->deck.rotation_fitted;
+        q->heading_error_max_deg = cal_plane_predict_max_deg(q->heading_error_deg, &s->result.params.a, gap, rot_fitted);
     }
     if (why == CAL_OK) {
         carrier_to_sensor_frame(&s->result.params, &model->R_carrier_sensor);

@@ -6,6 +6,8 @@
  *   $PMCL,CAL,END                   → $PMCL,CAL,RESULT,OK,<points>,<rms µT>,<rms %>,<coverage %>,
  *                                     <heading err deg>,<field µT>,<ROT|NOROT>,
  *                                     <ALL_ATTITUDES|HARD_IRON_ONLY|LEVEL_ONLY>
+ *                                     (PLANE_CIRCLE OK: then $PMCL,CAL,TERMS,<FIT|WMM|ZERO>,
+ *                                     <couplings 0-5>,<ROT|NOROT>,<tilt RMS deg>,<tilt max deg>)
  *                                     or $PMCL,CAL,RESULT,FAIL,<reason>,<points>,<rms µT>,
  *                                     <coverage %>,<heading err deg>, then $PMCL,CAL,HINT,<advice>
  *   $PMCL,CAL,SAVE | ABORT | CLEAR  → $PMCL,ACK,CAL,<word>
@@ -62,6 +64,22 @@ static void cal_send_result(struct app *app)
         field_or_zero(&r, cal_quality_reported_error_deg(q), 99.99f, 2);
     }
     reply_send(app, &r);
+    if (ok && s->mode == ONSITE_PLANE_CIRCLE) {
+        /* What the turn determined (rolling deck, docs/protocol.md): hz source, how many
+         * of the 5 vertical soft-iron couplings, the rotation about the vertical, RMS and
+         * largest tilt of the turn. */
+        static const char *const hz_names[] = {"ZERO", "WMM", "FIT"};
+        const struct cal_deck_info *d = &s->deck;
+        unsigned hz = (unsigned)d->hz_source;
+        reply_begin(&r, "CAL");
+        reply_field(&r, "TERMS");
+        reply_field(&r, hz < 3u ? hz_names[hz] : "ZERO");
+        reply_field_uint(&r, (uint32_t)(d->couplings_fitted < 0 ? 0 : d->couplings_fitted));
+        reply_field(&r, d->rotation_fitted ? "ROT" : "NOROT");
+        field_or_zero(&r, d->tilt_rms_deg, 90.0f, 1);
+        field_or_zero(&r, d->tilt_max_deg, 90.0f, 1);
+        reply_send(app, &r);
+    }
     if (!ok) {
         reply_begin(&r, "CAL");
         reply_field(&r, "HINT");

@@ -13,18 +13,21 @@
  *   - constant vertical component, gᵀ·b = V (constant dip): linear in the products g⊗m and
  *     g, so its centred sum of squares is ‖T·w(W, h)‖² with T the rotation-step moments
  *     (cal_rotation_acc.h, 12 terms, O(1); V is eliminated by the centring).
- * Unknowns (11): the symmetric horizontal block W11, W12 = W21, W22, the vertical couplings
- * W13, W23, W31, W32, W33, and h (3). F is fixed (it only sets the scale). The horizontal
- * block is kept symmetric: a rotation about the vertical leaves both conditions unchanged
- * at level, so it is not fitted (the plane modes' reported figure carries it instead).
+ * Unknowns (12): the horizontal block W11, W12, W21, W22, the vertical couplings W13, W23,
+ * W31, W32, W33, and h (3). F is fixed (it only sets the scale). A rotation about the
+ * vertical, (W12 − W21)/2, leaves both conditions unchanged at level (a level turn cannot
+ * see it); on a tilted deck the vertical component sees it to first order in the tilt, so
+ * it is fitted when determined, and held at 0 (W12 = W21) otherwise — the plane modes'
+ * reported figure then carries it (cal_plane_predict.h).
  * Gauss–Newton from the 2-D solution, each block weighted by its own residual RMS, a weak
- * prior on the vertical terms; every step is a Givens QR of 28 rows (no normal equations).
+ * prior on the vertical terms; every step is a Givens QR of 29 rows (no normal equations).
  *
  * Observability: a term is "determined" when the data alone (without the prior) fix it
  * well enough that its error would move the heading at CAL_DECK_EVAL_TILT_DEG of tilt by
  * less than CAL_DECK_TERM_MAX_DEG. Terms that are not determined are held at their prior
  * (hz: the value from the expected vertical field, or 0; couplings: 0, W33 = 1) and the
- * solve is repeated; the result says which were fitted.
+ * solve is repeated; the result says which were fitted. (The rotation's test is its own
+ * standard error, the heading offset it would leave, against CAL_DECK_TERM_MAX_DEG.)
  *
  * Frames: carrier frame in and out (as cal_plane.h).
  */
@@ -48,7 +51,7 @@
 /* Linear acceleration: RMS of the dip residual (fraction of the field, ≈ rad of tilt)
  * above this makes the attitude unusable (≈ 20 mg across gravity). */
 #define CAL_DECK_MAX_DIP_RMS 0.02f
-#define CAL_DECK_PARAMS 11
+#define CAL_DECK_PARAMS 12
 
 /* Where hz came from. */
 enum cal_deck_hz {
@@ -61,6 +64,7 @@ struct cal_deck_info {
     int used;                 /* 1: the attitude-aware fit ran (turn tilted enough) */
     enum cal_deck_hz hz_source;
     int couplings_fitted;     /* how many of W13, W23, W31, W32, W33 were determined (0-5) */
+    int rotation_fitted;      /* 1: the rotation about the vertical was determined */
     float hz_std_ut;          /* data-only standard error of hz */
     float tilt_rms_deg;       /* RMS tilt of the turn */
     float tilt_max_deg;       /* largest tilt of the turn */

@@ -4,12 +4,13 @@
  *   - the fit's own 1-σ RMS heading error (noise and residual misfit through the fit:
  *     the covariance of the rolling-deck fit, or the 2-D fit's residual figure), times
  *     CAL_PREDICT_MAX_FACTOR, as the space modes do;
- *   - the rotation about the vertical that no plane fit can see: both conditions it uses
+ *   - the rotation about the vertical that a level turn cannot see: both conditions it uses
  *     (constant horizontal magnitude; constant vertical component) hold for R_z(α)·W as
  *     well as for W, so an asymmetric soft iron leaves a constant heading offset α. The
  *     fit cannot measure α; the figure assumes the asymmetric part of an installation's
  *     soft iron is CAL_PLANE_ROT_PER_ANISOTROPY of its anisotropy (largest/smallest axis
- *     of the fitted horizontal correction, minus 1): α = that × (ratio − 1) rad;
+ *     of the fitted horizontal correction, minus 1): α = that × (ratio − 1) rad. (A
+ *     rolling deck can determine it: cal_plane_deck.h; then the covariance carries it.);
  *   - coverage: a turn with a heading gap g leaves the ellipse less pinned down in the
  *     gap; the 2-D figure grows by 1/(1 − g/360)² (a full turn: × 1).
  * The parts are combined in quadrature. O(1).
@@ -28,8 +29,10 @@
 float cal_plane_rotation_term_deg(const mat3f_t *w);
 
 /* The reported figure (deg) from the fit's 1-σ RMS heading error sigma_deg, the correction
- * w and the largest heading gap of the points (deg, 0..360). NAN when sigma is not finite. */
-float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap_deg);
+ * w and the largest heading gap of the points (deg, 0..360). rotation_fitted: the rolling
+ * deck determined the rotation (it is in sigma_deg then; no assumed term). NAN when sigma
+ * is not finite. */
+float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap_deg, int rotation_fitted);
 
 /* Largest gap (deg) between the headings of n points (carrier frame, mag_ut/acc_g)
  * through the carrier-frame correction p, levelled. O(n²) compares, n <= 64. */

@@ -22,7 +22,7 @@ static inline int linalg_tri_index(int n, int i, int j)
 /* Fold one row of a design matrix into its packed R factor by Givens rotations, so that
  * R^T R grows by row^T row without ever forming the squared (normal-equation) matrix.
  * r_packed: n(n+1)/2 floats, start from all zeros. row: n floats, destroyed.
- * O(n^2) flops, no memory. Precondition: 1 <= n <= LINALG_MAX_N. */
+ * O(n^2) flops, no memory. Precondition: n >= 1 (in place: no limit on n). */
 void linalg_qr_add_row(float *r_packed, int n, float *row);
 
 /* Right singular vectors of a square n x n matrix by one-sided (Hestenes) Jacobi.
