@@ -6,7 +6,15 @@ reported figure. Issue 10's goal: measured within 0.5x..1.5x of the figure (+0.0
 >= 95 % of cases.
 
     prediction_distribution.py --sim SIM --gen GEN --scenarios DIR [--cases N] [--seed S]
-        [--mode SPACE_POINTS|SPACE_ROTATION] [--min-share 0.95] [--json]
+        [--mode SPACE_POINTS|SPACE_ROTATION|PLANE_DECK|PLANE_CIRCLE|PLANE_POINTS]
+        [--iron general|symmetric] [--min-share 0.95] [--json]
+
+Plane modes (issue 10 part 2): PLANE_DECK is a full turn on a deck rolling ±10° / pitching
+±6° (random frequencies 0.1-0.2 Hz), judged on sweeps within ±10° of level; PLANE_CIRCLE
+(level turn) and PLANE_POINTS (8 level points) are judged on the level sweep. --iron
+symmetric draws a symmetric soft iron (no rotation about the vertical for a level fit to
+miss); general (the default, as for the space modes) has independent off-diagonal terms,
+whose antisymmetric part a level turn cannot see at all.
 
 Exit 1 when --min-share is given and not met.
 """
@@ -22,15 +30,19 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def random_case(rng):
+def random_case(rng, symmetric=False, max_dip=75.0):
     """Iron, field and noise of one case (what a random installation would bring)."""
     h = [rng.uniform(-30.0, 30.0) for _ in range(3)]
     s = [[0.0] * 3 for _ in range(3)]
     for i in range(3):
         for j in range(3):
             s[i][j] = rng.uniform(0.9, 1.1) if i == j else rng.uniform(-0.04, 0.04)
+    if symmetric:
+        for i in range(3):
+            for j in range(i):
+                s[i][j] = s[j][i]
     field = rng.uniform(25.0, 65.0)
-    dip = rng.uniform(-75.0, 75.0)
+    dip = rng.uniform(-max_dip, max_dip)
     decl = rng.uniform(-20.0, 20.0)
     noise_nt = rng.choice([20.0, 50.0, 100.0, 200.0])
     return {
@@ -42,10 +54,35 @@ def random_case(rng):
     }
 
 
+# mode: scenario, session, first evaluated hold
+MODES = {
+    "SPACE_POINTS": ("space12_eval.scn", "SPACE_POINTS:0:12", 12),
+    "SPACE_ROTATION": ("rotation_eval.scn", "SPACE_ROTATION:0:2", 2),
+    "PLANE_DECK": ("plane_deck_roll10.scn", "PLANE_CIRCLE:0:2", 2),
+    "PLANE_CIRCLE": ("plane_level_eval10.scn", "PLANE_CIRCLE:0:2", 62),
+    "PLANE_POINTS": ("plane_points_eval.scn", "PLANE_POINTS:0:8", 8),
+}
+
+
+def deck_scenario(case, tmp):
+    """plane_deck_roll10.scn with this case's roll and pitch frequencies (a program line,
+    which --set cannot change)."""
+    src = open(os.path.join(HERE, "..", "tests", "replay", "scenarios", "plane_deck_roll10.scn")).read()
+    path = os.path.join(tmp, "deck.scn")
+    with open(path, "w") as f:
+        f.write(src.replace("deck 10 0.15 6 0.1\n", f"deck {case['deck']}\n"))
+    return path
+
+
 def run_case(a, case, tmp):
-    scn = os.path.join(a.scenarios, "space12_eval.scn" if a.mode == "SPACE_POINTS" else "rotation_eval.scn")
-    session = "SPACE_POINTS:0:12" if a.mode == "SPACE_POINTS" else "SPACE_ROTATION:0:2"
-    first = 12 if a.mode == "SPACE_POINTS" else 2
+    name, session, first = MODES[a.mode]
+    scn = os.path.join(a.scenarios, name)
+    if a.mode == "PLANE_DECK":
+        # Roll and pitch frequencies from the case's own seed (the space modes' draws stay
+        # as they were).
+        r = random.Random(int(case["seed"]))
+        case = dict(case, deck=f"10 {r.uniform(0.1, 0.2):.3f} 6 {r.uniform(0.1, 0.2):.3f}")
+        scn = deck_scenario(case, tmp)
     cmd = [sys.executable, os.path.join(HERE, "..", "tests", "replay", "replay_case.py"), "--sim", a.sim,
            "--gen", a.gen, "--scenario", scn, "--session", session, "--keep", tmp]
     for k in ("hard_iron", "soft_iron", "field", "noise", "seed"):
@@ -54,7 +91,7 @@ def run_case(a, case, tmp):
     res = next((l.split(" ", 1)[1] for l in open(os.path.join(tmp, "out.txt")) if "$PMCL,CAL,RESULT," in l), "")
     f = res.split("*")[0].split(",")
     if r.returncode != 0 or len(f) < 9 or f[3] != "OK":
-        return None, res
+        return None, res + " " + r.stdout.strip().splitlines()[-1][:300] if r.stdout.strip() else res
     predicted = float(f[8])
     holds = list(csv.DictReader(open(os.path.join(tmp, "holds.csv"))))
     t_from = float(holds[first]["t_start_s"]) - 1e-6
@@ -72,18 +109,22 @@ def main():
     ap.add_argument("--scenarios", required=True)
     ap.add_argument("--cases", type=int, default=100)
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--mode", default="SPACE_POINTS", choices=["SPACE_POINTS", "SPACE_ROTATION"])
+    ap.add_argument("--mode", default="SPACE_POINTS", choices=sorted(MODES))
+    ap.add_argument("--iron", default="general", choices=["general", "symmetric"])
     ap.add_argument("--min-share", type=float)
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
     rng = random.Random(a.seed)
     ratios, inside, refused = [], 0, 0
     for i in range(a.cases):
-        case = random_case(rng)
+        # Plane modes: dip to ±70° (a level turn needs a horizontal field).
+        case = random_case(rng, a.iron == "symmetric", 70.0 if a.mode.startswith("PLANE") else 75.0)
         with tempfile.TemporaryDirectory() as tmp:
             pm, res = run_case(a, case, tmp)
         if pm is None:
             refused += 1   # a refused calibration reports no figure to judge
+            if not a.json:
+                print(f"case {i:3d}: refused {res}")
             continue
         p, m = pm
         ok = 0.5 * p - 0.02 <= m <= 1.5 * p + 0.02
@@ -96,7 +137,7 @@ def main():
     share = inside / judged if judged else 0.0
     srt = sorted(ratios)
     q = (lambda f: srt[min(judged - 1, int(f * judged))]) if judged else (lambda f: float("nan"))
-    summary = {"mode": a.mode, "cases": a.cases, "judged": judged, "refused": refused, "inside_share": share,
+    summary = {"mode": a.mode, "iron": a.iron, "cases": a.cases, "judged": judged, "refused": refused, "inside_share": share,
                "ratio_p5": q(0.05), "ratio_median": q(0.5), "ratio_p95": q(0.95),
                "ratio_min": srt[0] if srt else float("nan"), "ratio_max": srt[-1] if srt else float("nan")}
     print(json.dumps(summary) if a.json else

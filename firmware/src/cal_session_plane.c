@@ -100,6 +100,7 @@ static enum cal_reason circle_solve(struct cal_session *s)
         why = cal_plane_deck_refine(&s->acc, &s->rot_acc, p->mag_ut, p->acc_g, p->n, opt.expected_field_ut > 0.0f,
                                     tilt_rms_deg, t->tilt_max_deg, max_residual_pct, CAL_DECK_MAX_GAP_DEG,
                                     &s->result, &s->deck);
+        s->result.quality.rotation_observed = s->deck.rotation_fitted;
     }
     return why;
 }
@@ -186,6 +187,8 @@ void session_plane_fill_pending(struct cal_session *s)
 {
     struct onsite_record *r = &s->pending;
     r->level_only = 1;
+    /* The record keeps rotation_observed = 0 for plane modes (onsite_record_valid); a
+     * rotation the rolling deck determined is in the parameters and the RESULT/TERMS. */
     r->rotation_observed = 0;
     if (s->deviation.valid) {
         const struct deviation_params *d = &s->deviation;

@@ -46,8 +46,10 @@
 #define CAL_DECK_MIN_TILT_RMS_DEG 1.0f
 /* Observability test of a term: its heading effect at this tilt... */
 #define CAL_DECK_EVAL_TILT_DEG 10.0f
-/* ... from its data-only standard error must stay below this. */
-#define CAL_DECK_TERM_MAX_DEG 0.05f
+/* ... from its data-only standard error must stay below this. Loose on purpose: a term
+ * held at its prior leaves whatever the installation has (up to degrees for the rotation),
+ * a fitted one its standard error, which the reported figure carries. */
+#define CAL_DECK_TERM_MAX_DEG 0.25f
 /* Linear acceleration: RMS of the dip residual (fraction of the field, ≈ rad of tilt)
  * above this makes the attitude unusable (≈ 20 mg across gravity). */
 #define CAL_DECK_MAX_DIP_RMS 0.02f
