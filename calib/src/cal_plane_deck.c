@@ -353,6 +353,11 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
     if (mag->count < 2 * NP || dip->count < 2 * NP || n < 5 || n > CAL_POINT_BUFFER_MAX) {
         return fail(io, CAL_FAIL_TOO_FEW_POINTS);
     }
+    if (!(tilt_rms_deg >= CAL_DECK_MIN_TILT_RMS_DEG)) {
+        /* A level turn: nothing the tilt could determine (and without tilt, shrinking the
+         * vertical row would satisfy "constant vertical component" trivially). */
+        return CAL_OK;
+    }
     info->used = 1;
     /* Start: the 2-D solution; F from its horizontal field and the mean vertical. */
     const float horiz0 = io->quality.field_ut;

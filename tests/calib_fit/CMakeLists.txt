@@ -9,6 +9,7 @@ compass_unit_test(test_calib_rotation_acc_vs_eigen test_rotation_acc_vs_eigen.cp
 set_source_files_properties(test_vs_eigen.cpp eigen_reference.cpp test_rotation_acc_vs_eigen.cpp PROPERTIES
     COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 compass_unit_test(test_calib_plane test_plane.c ${CALFIT_SUPPORT})
+compass_unit_test(test_calib_plane_deck test_plane_deck.c ${CALFIT_SUPPORT})
 
 # Benchmark (not a test): instruction counts with valgrind --tool=callgrind.
 add_executable(bench_calib ${CMAKE_SOURCE_DIR}/tools/bench_calib.c ${CALFIT_SUPPORT})

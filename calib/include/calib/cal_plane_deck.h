@@ -51,8 +51,9 @@
  * a fitted one its standard error, which the reported figure carries. */
 #define CAL_DECK_TERM_MAX_DEG 0.25f
 /* Linear acceleration: RMS of the dip residual (fraction of the field, ≈ rad of tilt)
- * above this makes the attitude unusable (≈ 20 mg across gravity). */
-#define CAL_DECK_MAX_DIP_RMS 0.02f
+ * above this makes the attitude unusable (≈ 10-15 mg RMS across gravity, tilt errors of
+ * ~0.7°; a clean deck turn leaves ~0.001, sensor noise of 200 nT ~0.004). */
+#define CAL_DECK_MAX_DIP_RMS 0.01f
 #define CAL_DECK_PARAMS 12
 
 /* Where hz came from. */
@@ -83,7 +84,9 @@ struct cal_deck_info {
  * residual limit (of the field). Returns CAL_OK (io updated, info filled), ACCELERATION
  * (the dip residual says the attitude is disturbed by linear acceleration), RESIDUAL_TOO_LARGE,
  * POOR_COVERAGE (gap above max_gap_deg), NUMERICAL, TOO_FEW_POINTS. On failure io keeps
- * its parameters and io->quality.reason is set. Stack ~2 KB; O(iterations · 11²·28). */
+ * its parameters and io->quality.reason is set. A turn with tilt_rms_deg below
+ * CAL_DECK_MIN_TILT_RMS_DEG returns CAL_OK with io unchanged and info->used = 0.
+ * Stack ~2 KB; O(iterations · 12²·29). */
 enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const struct cal_rotation_acc *dip,
                                       const vec3f_t *mag_ut, const vec3f_t *acc_g, int n, int hz_prior_known,
                                       float tilt_rms_deg, float tilt_max_deg, float max_residual_pct,

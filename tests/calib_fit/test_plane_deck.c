@@ -1,0 +1,285 @@
+/* The rolling-deck plane fit (cal_plane_deck.h) and the plane modes' reported figure
+ * (cal_plane_predict.h) against known distortions: a turn on a deck that rolls and pitches
+ * determines the vertical hard iron, the vertical soft-iron couplings and the rotation
+ * about the vertical; a level turn determines none of them; linear acceleration is refused. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "calib/attitude.h"
+#include "calib/cal_coverage.h"
+#include "calib/cal_plane.h"
+#include "calib/cal_plane_deck.h"
+#include "calib/cal_plane_predict.h"
+#include "calib/cal_rotation_acc.h"
+#include "calib/ellipsoid_fit.h"
+#include "calib/onsite_correction.h"
+#include "synth.h"
+
+#define PI 3.14159265358979323846
+
+/* A general 3-D correction A = Rz(rot)·W (W symmetric, with vertical couplings) and a hard
+ * iron with a large vertical part. */
+static void deck_distortion(struct synth_distortion *d, double rot_deg)
+{
+    synth_identity_distortion(d, 49.8, 45.6);
+    const double w[3][3] = {{1.06, 0.03, -0.025}, {0.03, 0.95, 0.02}, {-0.025, 0.02, 1.03}};
+    const double c = cos(rot_deg * PI / 180.0), s = sin(rot_deg * PI / 180.0);
+    const double r[3][3] = {{c, -s, 0.0}, {s, c, 0.0}, {0.0, 0.0, 1.0}};
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            d->w[i][j] = w[i][j];
+            d->r[i][j] = r[i][j];
+            d->a[i][j] = 0.0;
+            for (int k = 0; k < 3; k++) {
+                d->a[i][j] += r[i][k] * w[k][j];
+            }
+        }
+    }
+    /* s = a⁻¹ by cofactors. */
+    const double(*a)[3] = d->a;
+    double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                 a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            int i1 = (j + 1) % 3, i2 = (j + 2) % 3, j1 = (i + 1) % 3, j2 = (i + 2) % 3;
+            d->s[i][j] = (a[i1][j1] * a[i2][j2] - a[i1][j2] * a[i2][j1]) / det;
+        }
+    }
+    d->h[0] = -7.4;
+    d->h[1] = -1.5;
+    d->h[2] = 6.0;
+}
+
+struct turn {
+    struct ellipse_acc level;
+    struct ellipsoid_acc mag;
+    struct cal_rotation_acc dip;
+    struct cal_point_buffer points;
+    float tilt_sq, tilt_max;
+    int n;
+};
+
+/* A 60 s full turn at 50 Hz, rolling ±roll_deg at 0.15 Hz and pitching ±pitch_deg at
+ * 0.1 Hz; accel_tilt_deg: a random tilt error of that RMS on each accelerometer sample
+ * (linear acceleration across gravity), 0 for none. */
+static void deck_turn(const struct synth_distortion *d, double roll_deg, double pitch_deg, double accel_tilt_deg,
+                      unsigned long long seed, struct turn *t)
+{
+    struct synth_rng rng;
+    synth_seed(&rng, seed);
+    ellipse_acc_init(&t->level, 0.0f);
+    ellipsoid_acc_init(&t->mag, 0.0f);
+    cal_rotation_acc_init(&t->dip, 0.0f);
+    cal_point_buffer_init_planar(&t->points);
+    t->tilt_sq = t->tilt_max = 0.0f;
+    t->n = 0;
+    for (int k = 0; k < 3000; k++) {
+        double ts = k / 50.0;
+        double heading = 6.0 * ts, roll = roll_deg * sin(2.0 * PI * 0.15 * ts);
+        double pitch = pitch_deg * sin(2.0 * PI * 0.1 * ts);
+        double c[3][3], b[3], g[3], m[3];
+        synth_euler_to_c(heading, pitch, roll, c);
+        synth_body(d, c, b, g);
+        synth_measure(d, b, 0.03, &rng, m);
+        if (accel_tilt_deg > 0.0) {
+            double ex = synth_gauss(&rng) * accel_tilt_deg * PI / 180.0, ey = synth_gauss(&rng) * accel_tilt_deg * PI / 180.0;
+            double gx = g[0] + ey * g[2], gy = g[1] - ex * g[2], gz = g[2] - ey * g[0] + ex * g[1];
+            g[0] = gx;
+            g[1] = gy;
+            g[2] = gz;
+        }
+        vec3f_t mf = vec3f((float)m[0], (float)m[1], (float)m[2]);
+        vec3f_t gf = vec3f((float)g[0], (float)g[1], (float)g[2]);
+        struct attitude att;
+        attitude_compute(gf, mf, &att);
+        ellipse_acc_add(&t->level, att.level_mag.x, att.level_mag.y);
+        ellipsoid_acc_add(&t->mag, mf);
+        cal_rotation_acc_add(&t->dip, mf, gf);
+        cal_point_buffer_offer(&t->points, mf, gf, 0.87f);
+        float tilt = fmaxf(fabsf(att.pitch_deg), fabsf(att.roll_deg));
+        t->tilt_sq += att.pitch_deg * att.pitch_deg + att.roll_deg * att.roll_deg;
+        t->tilt_max = fmaxf(t->tilt_max, tilt);
+        t->n++;
+    }
+}
+
+/* The session's sequence: 2-D start (deck limits), then the deck fit. */
+static enum cal_reason solve_turn(const struct turn *t, struct cal_result *res, struct cal_deck_info *info)
+{
+    struct cal_plane_options opt;
+    cal_plane_options_default(&opt);
+    opt.tilt_limit_deg = CAL_DECK_TILT_LIMIT_DEG;
+    opt.max_residual_pct = 10.0f;
+    opt.circle_max_gap_deg = 360.0f;
+    enum cal_reason r = cal_plane_circle_solve(&t->level, t->points.mag_ut, t->points.acc_g, t->points.n, &opt, res);
+    if (r != CAL_OK) {
+        return r;
+    }
+    r = cal_plane_deck_refine(&t->mag, &t->dip, t->points.mag_ut, t->points.acc_g, t->points.n, 0,
+                              sqrtf(t->tilt_sq / (float)t->n), t->tilt_max, 2.0f, 45.0f, res, info);
+    printf("deck fit: %s, residual %.3f %%, dip rms %.4f, hz %.3f, couplings %d, rotation %d\n",
+           cal_reason_name(r), (double)res->quality.residual_pct, (double)info->dip_rms,
+           (double)res->hard_iron_ut.z, info->couplings_fitted, info->rotation_fitted);
+    return r;
+}
+
+/* Largest heading error of the correction over 12 headings at level and at ±10° of roll
+ * and pitch (clean readings). */
+static double max_error_deg(const struct synth_distortion *d, const struct onsite_params *p, double tilt_deg)
+{
+    double worst = 0.0;
+    const double att[5][2] = {{0, 0}, {tilt_deg, 0}, {-tilt_deg, 0}, {0, tilt_deg}, {0, -tilt_deg}};
+    for (int a = 0; a < 5; a++) {
+        for (int k = 0; k < 12; k++) {
+            double c[3][3], b[3], g[3], m[3];
+            synth_euler_to_c(30.0 * k + 5.0, att[a][0], att[a][1], c);
+            synth_body(d, c, b, g);
+            synth_measure(d, b, 0.0, NULL, m);
+            vec3f_t mc = onsite_apply(p, vec3f((float)m[0], (float)m[1], (float)m[2]));
+            struct attitude out;
+            attitude_compute(vec3f((float)g[0], (float)g[1], (float)g[2]), mc, &out);
+            double e = fabs(synth_angle_diff_deg(out.heading_deg, synth_heading_deg(g, b)));
+            worst = fmax(worst, e);
+        }
+    }
+    return worst;
+}
+
+static struct turn turn_buf;
+
+/* ±10° roll, ±6° pitch, 1° of rotation about the vertical: every term is determined, the
+ * heading is right within ±10° and the reported figure is of the size of the error. */
+static void rolling_deck_determines_vertical_terms(void **state)
+{
+    (void)state;
+    struct synth_distortion d;
+    deck_distortion(&d, 1.0);
+    deck_turn(&d, 10.0, 6.0, 0.0, 11, &turn_buf);
+    struct cal_result res;
+    struct cal_deck_info info;
+    assert_int_equal(solve_turn(&turn_buf, &res, &info), CAL_OK);
+    assert_int_equal(info.hz_source, CAL_DECK_HZ_FITTED);
+    assert_int_equal(info.couplings_fitted, 5);
+    assert_int_equal(info.rotation_fitted, 1);
+    assert_true(fabsf(res.hard_iron_ut.z - 6.0f) < 0.2f);
+    assert_true(fabsf(res.hard_iron_ut.x + 7.4f) < 0.1f && fabsf(res.hard_iron_ut.y + 1.5f) < 0.1f);
+    double err = max_error_deg(&d, &res.params, 10.0);
+    printf("deck ±10/±6, 1° rotation: max error %.3f deg, sigma %.3f deg, hz %.3f (std %.3f)\n", err,
+           (double)info.heading_sigma_deg, (double)res.hard_iron_ut.z, (double)info.hz_std_ut);
+    assert_true(err < 0.1);
+    float reported = cal_plane_predict_max_deg(info.heading_sigma_deg, &res.params.a, 0.0f, 1);
+    assert_true(reported > 0.0f && 0.5 * reported - 0.02 <= err && err <= 1.5 * reported + 0.02);
+}
+
+/* The same iron without rotation, a gentle ±5° roll: still determined, still right. */
+static void gentle_roll_is_enough(void **state)
+{
+    (void)state;
+    struct synth_distortion d;
+    deck_distortion(&d, 0.0);
+    deck_turn(&d, 5.0, 0.0, 0.0, 12, &turn_buf);
+    struct cal_result res;
+    struct cal_deck_info info;
+    assert_int_equal(solve_turn(&turn_buf, &res, &info), CAL_OK);
+    assert_int_equal(info.hz_source, CAL_DECK_HZ_FITTED);
+    double err = max_error_deg(&d, &res.params, 10.0);
+    printf("deck ±5 roll: max error %.3f deg within ±10\n", err);
+    assert_true(err < 0.15);
+}
+
+/* A level turn cannot see hz, the couplings or the rotation: the deck fit does not run,
+ * the 2-D result stands (hz at its prior, 0 here) and says so; at 10° of roll the unseen
+ * 6 µT of hz shows (≈ 6·sin 10°/34.9 rad ≈ 1.7°). */
+static void level_turn_determines_none(void **state)
+{
+    (void)state;
+    struct synth_distortion d;
+    deck_distortion(&d, 0.0);
+    deck_turn(&d, 0.0, 0.0, 0.0, 13, &turn_buf);
+    struct cal_result res;
+    struct cal_deck_info info;
+    assert_int_equal(solve_turn(&turn_buf, &res, &info), CAL_OK);
+    assert_int_equal(info.used, 0);
+    assert_int_equal(info.hz_source, CAL_DECK_HZ_ZERO);
+    assert_int_equal(info.rotation_fitted, 0);
+    assert_int_equal(info.couplings_fitted, 0);
+    assert_true(fabsf(res.hard_iron_ut.z) < 1e-6f);
+    assert_true(max_error_deg(&d, &res.params, 0.0) < 0.05);
+    assert_true(max_error_deg(&d, &res.params, 10.0) > 1.0);
+}
+
+/* Linear acceleration across gravity (1.5° RMS of tilt error, ≈ 26 mg) is refused. */
+static void acceleration_refused(void **state)
+{
+    (void)state;
+    struct synth_distortion d;
+    deck_distortion(&d, 0.0);
+    deck_turn(&d, 10.0, 6.0, 1.5, 14, &turn_buf);
+    struct cal_result res;
+    struct cal_deck_info info;
+    assert_int_equal(solve_turn(&turn_buf, &res, &info), CAL_FAIL_ACCELERATION);
+    assert_true(info.dip_rms > CAL_DECK_MAX_DIP_RMS);
+}
+
+/* Too few samples: refused, not solved from nothing. */
+static void too_few_samples(void **state)
+{
+    (void)state;
+    struct ellipsoid_acc mag;
+    struct cal_rotation_acc dip;
+    ellipsoid_acc_init(&mag, 0.0f);
+    cal_rotation_acc_init(&dip, 0.0f);
+    vec3f_t m[5] = {{30, 0, 30}, {0, 30, 30}, {-30, 0, 30}, {0, -30, 30}, {21, 21, 30}};
+    vec3f_t g[5] = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+    for (int i = 0; i < 5; i++) {
+        ellipsoid_acc_add(&mag, m[i]);
+        cal_rotation_acc_add(&dip, m[i], g[i]);
+    }
+    struct cal_result res;
+    memset(&res, 0, sizeof res);
+    res.soft_w = mat3f_identity();
+    res.quality.field_ut = 30.0f;
+    struct cal_deck_info info;
+    assert_int_equal(cal_plane_deck_refine(&mag, &dip, m, g, 5, 0, 5.0f, 10.0f, 2.0f, 45.0f, &res, &info),
+                     CAL_FAIL_TOO_FEW_POINTS);
+}
+
+/* The reported figure: the rotation allowance from the anisotropy, in quadrature with the
+ * fit's own term; a determined rotation drops the allowance. */
+static void predicted_figure_parts(void **state)
+{
+    (void)state;
+    mat3f_t iso = mat3f_identity();
+    assert_true(fabsf(cal_plane_rotation_term_deg(&iso)) < 1e-6f);
+    /* axes 1.1 and 1.0: (1.1 − 1) × 0.025 rad. */
+    mat3f_t w = {{{1.1f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}}};
+    float rot = cal_plane_rotation_term_deg(&w);
+    assert_float_equal(rot, 0.1f * CAL_PLANE_ROT_PER_ANISOTROPY * 57.29578f, 1e-4f);
+    float fit = 0.02f;
+    float expect = sqrtf((CAL_PREDICT_MAX_FACTOR * fit) * (CAL_PREDICT_MAX_FACTOR * fit) + rot * rot);
+    assert_float_equal(cal_plane_predict_max_deg(fit, &w, 0.0f, 0), expect, 1e-5f);
+    assert_float_equal(cal_plane_predict_max_deg(fit, &w, 0.0f, 1), CAL_PREDICT_MAX_FACTOR * fit, 1e-6f);
+    /* A 180° heading gap quadruples the fit's term. */
+    assert_float_equal(cal_plane_predict_max_deg(fit, &w, 180.0f, 1), 4.0f * CAL_PREDICT_MAX_FACTOR * fit, 1e-5f);
+    assert_true(isnan(cal_plane_predict_max_deg(NAN, &w, 0.0f, 0)));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(rolling_deck_determines_vertical_terms),
+        cmocka_unit_test(gentle_roll_is_enough),
+        cmocka_unit_test(level_turn_determines_none),
+        cmocka_unit_test(acceleration_refused),
+        cmocka_unit_test(too_few_samples),
+        cmocka_unit_test(predicted_figure_parts),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
