@@ -127,6 +127,40 @@ endforeach()
 replay_test(replay_cal_plane_points_bunched --scenario ${SCN}/plane_points_eval.scn
     --session PLANE_POINTS:0:4:ref:FAIL-POOR_COVERAGE)
 
+# Issue 10 part 4, the rolling deck: a full turn while the deck rolls ±10° (0.15 Hz) and
+# pitches ±6° (0.1 Hz), 6 µT of vertical hard iron: ≤ 0.3° level (holds 62-73) and ≤ 0.5°
+# at any evaluated attitude within ±10° (holds 2-73); the result says hz, the five vertical
+# couplings and the rotation about the vertical were determined. Before: NOT_LEVEL.
+set(DECK ${SCN}/plane_deck_roll10.scn)
+replay_test(replay_cal_plane_deck_level --scenario ${DECK} --session PLANE_CIRCLE:0:2 --eval-from 62
+    --max-heading 0.3 --expect-reply "$PMCL,CAL,TERMS,FIT,5,ROT,")
+replay_test(replay_cal_plane_deck_tilted --scenario ${DECK} --session PLANE_CIRCLE:0:2 --eval-from 2
+    --max-heading 0.5)
+# The same with the soft iron turned 0.5° about the vertical (a level turn leaves that 0.5°):
+# the deck's tilts see the rotation too.
+replay_test(replay_cal_plane_deck_rotated_iron --scenario ${DECK}
+    --set soft_iron=1.04480,0.00953,0.02013,0.02712,0.97012,-0.01482,0.02000,-0.01500,0.98000
+    --session PLANE_CIRCLE:0:2 --eval-from 2 --max-heading 0.5 --expect-reply "$PMCL,CAL,TERMS,FIT,5,ROT,")
+# ... in every mounting (the deck fit runs in the carrier frame).
+replay_test(replay_cal_plane_deck_mount_13 --scenario ${DECK} --set mount=-Y,+Z --cmd "$PMCL,SET,MOUNT,-Y,+Z"
+    --session PLANE_CIRCLE:0:2 --eval-from 2 --max-heading 0.5 --status-after-save N)
+# ±5° of roll, which calibrated before (0.17° level with the issue's iron; here 1.67° at
+# 10° of roll): not worse level, and now right within ±10° too.
+replay_test(replay_cal_plane_deck_roll5 --scenario ${SCN}/plane_deck_roll5.scn --session PLANE_CIRCLE:0:2
+    --eval-from 2 --max-heading 0.3)
+# A level turn cannot see hz: the result says so (ZERO, nothing determined)...
+replay_test(replay_cal_plane_level_terms --scenario ${SCN}/plane_level_eval10.scn --session PLANE_CIRCLE:0:2
+    --eval-from 62 --max-heading 0.15 --expect-reply "$PMCL,CAL,TERMS,ZERO,0,NOROT,")
+# ... and at 10° of roll the unseen 6 µT leave degrees (the test is not passing by accident).
+replay_test(replay_cal_plane_level_wrong_tilted --scenario ${SCN}/plane_level_eval10.scn
+    --session PLANE_CIRCLE:0:2 --eval-from 2 --min-heading 1.0)
+# Surge and sway of ±60 mg make the measured tilt unusable: refused with its own reason.
+replay_test(replay_cal_plane_deck_sway --scenario ${SCN}/plane_deck_sway.scn
+    --session PLANE_CIRCLE:0:2:FAIL-ACCELERATION --expect-reply "$PMCL,CAL,HINT,")
+# The level circle, issue 10's goal: ≤ 0.15°.
+replay_test(replay_cal_plane_circle_goal --scenario ${SCN_SHARED}/plane_circle.scn --session PLANE_CIRCLE:0:2
+    --eval-from 2 --max-heading 0.15)
+
 # The command line, malformed logs, --state power cycles and corruption, MOVED.
 # Issue 7, defect 2: a missing temperature is never sent as 0.00 °C.
 add_test(NAME replay_missing_temperature
