@@ -234,6 +234,43 @@ void wobble_moves_attitude_and_adds_linear_acceleration(void **state)
     assert_true(max_lin > 0.04);
 }
 
+// Rolling deck: roll ±8° at 0.2 Hz and pitch ±5° at 0.1 Hz over a turn, exactly the sines
+// (from 0 when the directive takes effect); the vectors agree with the truth; the surge and
+// sway acceleration of the second part stays within its amplitude per axis.
+void deck_rolls_and_pitches(void **state)
+{
+    (void)state;
+    sgt::generate("deck", "rate_hz 20\nfield 50 60 0\nhold 0 0 0 1\ndeck 8 0.2 5 0.1\nturn 20 6\n"
+                          "deck 8 0.2 5 0.1 40\nturn 10 6\n");
+    const Csv log = sgt::read_csv(sgt::out_path("deck.log.csv"));
+    const Csv truth = sgt::read_csv(sgt::out_path("deck.truth.csv"));
+    double max_roll = 0.0, max_pitch = 0.0, max_lin = 0.0;
+    for (size_t i = 0; i < log.rows.size(); ++i) {
+        const double t = truth.at(i, "t_s");
+        const double pitch = truth.at(i, "pitch_deg"), roll = truth.at(i, "roll_deg");
+        if (t >= 1.0 && t < 21.0) {
+            const double tau = t - 1.0;
+            expect_near(roll, 8.0 * std::sin(2.0 * sgt::kPi * 0.2 * tau), 1e-6, "deck roll", i);
+            expect_near(pitch, 5.0 * std::sin(2.0 * sgt::kPi * 0.1 * tau), 1e-6, "deck pitch", i);
+            expect_near(sgt::wrap180(truth.at(i, "heading_mag_deg") - 6.0 * tau), 0.0, 1e-6, "deck heading", i);
+            const sgt::Angles a = sgt::attitude_by_vectors(log.acc(i), log.mag(i));
+            expect_near(a.roll_deg, roll, 2e-3, "deck roll from vectors", i);
+            expect_near(a.pitch_deg, pitch, 2e-3, "deck pitch from vectors", i);
+            max_roll = std::max(max_roll, std::fabs(roll));
+            max_pitch = std::max(max_pitch, std::fabs(pitch));
+        } else if (t >= 21.0) {
+            const Eigen::Vector3d g(-std::sin(pitch * sgt::kDeg), std::cos(pitch * sgt::kDeg) * std::sin(roll * sgt::kDeg),
+                                    std::cos(pitch * sgt::kDeg) * std::cos(roll * sgt::kDeg));
+            const double lin = (log.acc(i) - g).norm();
+            assert_true(lin <= 0.040 * std::sqrt(2.0) + 1e-5);
+            max_lin = std::max(max_lin, lin);
+        }
+    }
+    assert_true(max_roll > 7.9 && max_roll <= 8.0 + 1e-9);
+    assert_true(max_pitch > 4.9 && max_pitch <= 5.0 + 1e-9);
+    assert_true(max_lin > 0.03);
+}
+
 void rotation_covers_the_sphere(void **state)
 {
     (void)state;
@@ -287,6 +324,7 @@ int main(void)
         cmocka_unit_test(factory_errors_invert_exactly),
         cmocka_unit_test(onsite_correction_in_header_restores_field),
         cmocka_unit_test(wobble_moves_attitude_and_adds_linear_acceleration),
+        cmocka_unit_test(deck_rolls_and_pitches),
         cmocka_unit_test(rotation_covers_the_sphere),
         cmocka_unit_test(hand_tumble_limits_the_tilt),
     };
