@@ -61,7 +61,7 @@ enum cal_session_state {
 /* ... and the largest heading gap of the retained points: they are taken by field step,
  * which the roll triggers too, so they are less even than on a level turn (the turn
  * itself is checked by the tracker; every sample is in the moments). */
-#define CAL_DECK_MAX_GAP_DEG 45.0f
+#define CAL_DECK_MAX_GAP_DEG 90.0f
 /* Plane circle: the least turn an explicit END accepts. */
 #define CAL_PLANE_END_MIN_TURN_DEG 330.0f
 /* Plane circle: retained points are kept this far apart (fraction of the field; half the
