@@ -1,13 +1,18 @@
 /*
- * bench_calib — one SPACE_POINTS calibration (12 points) and one PLANE_CIRCLE solve on
- * synthetic data, for instruction counts:
+ * bench_calib — one SPACE_POINTS calibration (12 points), one PLANE_CIRCLE solve and one
+ * rolling-deck PLANE_CIRCLE solve (60 s turn at 50 Hz, ±10° roll, ±6° pitch) on synthetic
+ * data, for instruction counts:
  *   valgrind --tool=callgrind --toggle-collect=cal_space_solve ./bench_calib
+ *   valgrind --tool=callgrind --toggle-collect=cal_plane_deck_refine ./bench_calib
  * Prints the result so the work cannot be optimised away. Argument: repetitions (1).
  */
 #include <stdio.h>
+#include <math.h>
 #include <stdlib.h>
 
+#include "calib/attitude.h"
 #include "calib/cal_plane.h"
+#include "calib/cal_plane_deck.h"
 #include "calib/cal_space.h"
 #include "space_case.h"
 
@@ -57,5 +62,43 @@ int main(int argc, char **argv)
     r = cal_plane_circle_solve(&eacc, buf.mag_ut, buf.acc_g, buf.n, &popt, &res);
     printf("plane circle: %s, %d points, H %.3f uT, acc count %d\n", cal_reason_name(r), buf.n,
            (double)res.quality.field_ut, acc.count);
+
+    /* Rolling deck: the session's sequence, 2-D start with the deck's limits, then the
+     * deck fit on the ellipsoid and dip moments of every sample. */
+    static struct ellipsoid_acc dmag;
+    static struct cal_rotation_acc ddip;
+    ellipse_acc_init(&eacc, 0.0f);
+    ellipsoid_acc_init(&dmag, 0.0f);
+    cal_rotation_acc_init(&ddip, 0.0f);
+    cal_point_buffer_init_planar(&buf);
+    float tilt_sq = 0.0f, tilt_max = 0.0f;
+    const int n_deck = 3000;
+    for (int i = 0; i < n_deck; i++) {
+        double t = i / 50.0, c[3][3], b[3], g[3], m[3];
+        synth_euler_to_c(6.0 * t, 6.0 * sin(0.2 * 3.14159265 * t), 10.0 * sin(0.3 * 3.14159265 * t), c);
+        synth_body(&sc.d, c, b, g);
+        synth_measure(&sc.d, b, 0.03, &rng, m);
+        vec3f_t mf = vec3f((float)m[0], (float)m[1], (float)m[2]), gf = vec3f((float)g[0], (float)g[1], (float)g[2]);
+        struct attitude att;
+        attitude_compute(gf, mf, &att);
+        ellipse_acc_add(&eacc, att.level_mag.x, att.level_mag.y);
+        ellipsoid_acc_add(&dmag, mf);
+        cal_rotation_acc_add(&ddip, mf, gf);
+        cal_point_buffer_offer(&buf, mf, gf, 0.87f);
+        tilt_sq += att.pitch_deg * att.pitch_deg + att.roll_deg * att.roll_deg;
+        tilt_max = fmaxf(tilt_max, fmaxf(fabsf(att.pitch_deg), fabsf(att.roll_deg)));
+    }
+    popt.tilt_limit_deg = CAL_DECK_TILT_LIMIT_DEG;
+    popt.max_residual_pct = 10.0f;
+    popt.circle_max_gap_deg = 360.0f;
+    struct cal_deck_info info;
+    r = cal_plane_circle_solve(&eacc, buf.mag_ut, buf.acc_g, buf.n, &popt, &res);
+    if (r == CAL_OK) {
+        r = cal_plane_deck_refine(&dmag, &ddip, buf.mag_ut, buf.acc_g, buf.n, 0, sqrtf(tilt_sq / (float)n_deck),
+                                  tilt_max, 2.0f, 90.0f, &res, &info);
+    }
+    printf("plane deck: %s, hz %.3f uT (true %.3f), couplings %d, rotation %d, sigma %.3f deg\n",
+           cal_reason_name(r), (double)res.hard_iron_ut.z, sc.d.h[2], info.couplings_fitted,
+           info.rotation_fitted, (double)info.heading_sigma_deg);
     return 0;
 }

@@ -226,7 +226,7 @@ static int gauss_newton(struct problem *p, float *t, int iterations)
         for (int k = 0; k < NP; k++) {
             t[k] += delta[k];
         }
-        if (big < 1e-6f) {
+        if (big < 1e-5f) {   /* 1e-5 of the scale: far below the noise */
             break;
         }
     }
@@ -303,14 +303,15 @@ static float heading_sigma_deg(const struct problem *p, const float *t, float co
             vec3f_t b = mat3f_tmul_vec(&rnc, vec3f(horiz_ut, 0.0f, vert_ut));
             vec3f_t g = mat3f_tmul_vec(&rnc, vec3f(0.0f, 0.0f, 1.0f));
             vec3f_t m = vec3f_add(mat3f_mul_vec(&winv, b), h);
+            /* Forward differences: the heading is smooth in θ and the figure needs only its
+             * size (half the cost of central ones). */
             float grad[NP];
+            const float h0 = heading_with(p, t, m, g);
             for (int j = 0; j < NP; j++) {
-                float tp[NP], tm[NP];
+                float tp[NP];
                 memcpy(tp, t, sizeof tp);
-                memcpy(tm, t, sizeof tm);
                 tp[j] += FD_STEP;
-                tm[j] -= FD_STEP;
-                grad[j] = angle_wrap_180(heading_with(p, tp, m, g) - heading_with(p, tm, m, g)) / (2.0f * FD_STEP);
+                grad[j] = angle_wrap_180(heading_with(p, tp, m, g) - h0) / FD_STEP;
             }
             float var = 0.0f;
             for (int i = 0; i < NP; i++) {
