@@ -20,14 +20,16 @@ float cal_plane_rotation_term_deg(const mat3f_t *w)
     return CAL_PLANE_ROT_PER_ANISOTROPY * (hi / lo - 1.0f) * DEG_PER_RAD;
 }
 
-float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap_deg, int rotation_fitted)
+float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap_deg, int rotation_fitted,
+                                int deck)
 {
     float rot = rotation_fitted ? 0.0f : cal_plane_rotation_term_deg(w);
     if (!isfinite(sigma_deg) || !isfinite(rot)) {
         return NAN;
     }
     float g = fminf(fmaxf(max_gap_deg, 0.0f), 300.0f) / 360.0f;
-    float fit = CAL_PREDICT_MAX_FACTOR * sigma_deg / ((1.0f - g) * (1.0f - g));
+    float factor = deck ? CAL_PLANE_DECK_MAX_FACTOR : CAL_PREDICT_MAX_FACTOR;
+    float fit = factor * sigma_deg / ((1.0f - g) * (1.0f - g));
     return sqrtf(fit * fit + rot * rot);
 }
 

@@ -171,8 +171,9 @@ enum cal_reason session_plane_solve(struct cal_session *s, const struct compass_
         /* The reported figure: the fit's own error, the unseen rotation, coverage. */
         struct cal_quality *q = &s->result.quality;
         float gap = cal_plane_heading_gap_deg(&s->result.params, p->mag_ut, p->acc_g, p->n);
-        int rot_fitted = (s->mode == ONSITE_PLANE_CIRCLE) && s->deck.used && s->deck.rotation_fitted;
-        q->heading_error_max_deg = cal_plane_predict_max_deg(q->heading_error_deg, &s->result.params.a, gap, rot_fitted);
+        int deck = (s->mode == ONSITE_PLANE_CIRCLE) && s->deck.used;
+        q->heading_error_max_deg = cal_plane_predict_max_deg(q->heading_error_deg, &s->result.params.a, gap,
+                                                             deck && s->deck.rotation_fitted, deck);
     }
     if (why == CAL_OK) {
         carrier_to_sensor_frame(&s->result.params, &model->R_carrier_sensor);

@@ -174,7 +174,7 @@ static void rolling_deck_determines_vertical_terms(void **state)
     printf("deck ±10/±6, 1° rotation: max error %.3f deg, sigma %.3f deg, hz %.3f (std %.3f)\n", err,
            (double)info.heading_sigma_deg, (double)res.hard_iron_ut.z, (double)info.hz_std_ut);
     assert_true(err < 0.1);
-    float reported = cal_plane_predict_max_deg(info.heading_sigma_deg, &res.params.a, 0.0f, 1);
+    float reported = cal_plane_predict_max_deg(info.heading_sigma_deg, &res.params.a, 0.0f, 1, 1);
     assert_true(reported > 0.0f && 0.5 * reported - 0.02 <= err && err <= 1.5 * reported + 0.02);
 }
 
@@ -264,11 +264,12 @@ static void predicted_figure_parts(void **state)
     assert_float_equal(rot, 0.1f * CAL_PLANE_ROT_PER_ANISOTROPY * 57.29578f, 1e-4f);
     float fit = 0.02f;
     float expect = sqrtf((CAL_PREDICT_MAX_FACTOR * fit) * (CAL_PREDICT_MAX_FACTOR * fit) + rot * rot);
-    assert_float_equal(cal_plane_predict_max_deg(fit, &w, 0.0f, 0), expect, 1e-5f);
-    assert_float_equal(cal_plane_predict_max_deg(fit, &w, 0.0f, 1), CAL_PREDICT_MAX_FACTOR * fit, 1e-6f);
+    assert_float_equal(cal_plane_predict_max_deg(fit, &w, 0.0f, 0, 0), expect, 1e-5f);
+    assert_float_equal(cal_plane_predict_max_deg(fit, &w, 0.0f, 1, 0), CAL_PREDICT_MAX_FACTOR * fit, 1e-6f);
+    assert_float_equal(cal_plane_predict_max_deg(fit, &w, 0.0f, 1, 1), CAL_PLANE_DECK_MAX_FACTOR * fit, 1e-6f);
     /* A 180° heading gap quadruples the fit's term. */
-    assert_float_equal(cal_plane_predict_max_deg(fit, &w, 180.0f, 1), 4.0f * CAL_PREDICT_MAX_FACTOR * fit, 1e-5f);
-    assert_true(isnan(cal_plane_predict_max_deg(NAN, &w, 0.0f, 0)));
+    assert_float_equal(cal_plane_predict_max_deg(fit, &w, 180.0f, 1, 0), 4.0f * CAL_PREDICT_MAX_FACTOR * fit, 1e-5f);
+    assert_true(isnan(cal_plane_predict_max_deg(NAN, &w, 0.0f, 0, 0)));
 }
 
 int main(void)

@@ -25,14 +25,21 @@
  * 0.13° for the seed-like iron's 9 % anisotropy). */
 #define CAL_PLANE_ROT_PER_ANISOTROPY 0.025f
 
+/* Largest over the deck fit's 36 level and tilted attitudes ≈ this many times its 1-σ RMS
+ * (more than the space modes' CAL_PREDICT_MAX_FACTOR: measured on random rolling-deck
+ * cases, tools/prediction_distribution.py --mode PLANE_DECK, docs/benchmarks.md). */
+#define CAL_PLANE_DECK_MAX_FACTOR 3.25f
+
 /* Rotation term alone (deg) for the carrier-frame correction w (its horizontal block). */
 float cal_plane_rotation_term_deg(const mat3f_t *w);
 
 /* The reported figure (deg) from the fit's 1-σ RMS heading error sigma_deg, the correction
  * w and the largest heading gap of the points (deg, 0..360). rotation_fitted: the rolling
- * deck determined the rotation (it is in sigma_deg then; no assumed term). NAN when sigma
- * is not finite. */
-float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap_deg, int rotation_fitted);
+ * deck determined the rotation (it is in sigma_deg then; no assumed term). deck: sigma_deg
+ * is the rolling-deck fit's (over level and tilted attitudes): its max factor is
+ * CAL_PLANE_DECK_MAX_FACTOR. NAN when sigma is not finite. */
+float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap_deg, int rotation_fitted,
+                                int deck);
 
 /* Largest gap (deg) between the headings of n points (carrier frame, mag_ut/acc_g)
  * through the carrier-frame correction p, levelled. O(n²) compares, n <= 64. */
