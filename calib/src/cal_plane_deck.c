@@ -116,47 +116,54 @@ static void block_rms(const struct problem *p, const float *t, float *rms_mag, f
     *rms_dip = sqrtf(sumsq(rd, N_DIP) / (float)(p->dip->count > 1 ? p->dip->count - 1 : 1));
 }
 
-/* Fold the weighted data rows (and, with priors, the prior rows) at θ into a packed
- * NCOL-column triangle: columns 0..NP-1 the Jacobian, column NP the residual. */
-static void build(const struct problem *p, const float *t, int with_priors, float *tri)
+/* One block's rows (0: magnitude, 1: dip) at θ, weighted, folded into tri: Jacobian by
+ * central differences (the blocks are polynomials of low degree in θ). One block at a time
+ * keeps the stack small. */
+static void fold_block(const struct problem *p, const float *t, int dip, float *tri)
 {
-    float r0m[N_MAG], r0d[N_DIP];
-    float jm[NP][N_MAG], jd[NP][N_DIP];
-    mag_block(p, t, r0m);
-    dip_block(p, t, r0d);
+    const int rows = dip ? N_DIP : N_MAG;
+    const float weight = dip ? p->wd : p->wm;
+    float r0[N_DIP], j[NP][N_DIP];
+    if (dip) {
+        dip_block(p, t, r0);
+    } else {
+        mag_block(p, t, r0);
+    }
     for (int k = 0; k < NP; k++) {
         float tp[NP], tm[NP], a[N_DIP], b[N_DIP];
         memcpy(tp, t, sizeof tp);
         memcpy(tm, t, sizeof tm);
         tp[k] += FD_STEP;
         tm[k] -= FD_STEP;
-        mag_block(p, tp, a);
-        mag_block(p, tm, b);
-        for (int i = 0; i < N_MAG; i++) {
-            jm[k][i] = (a[i] - b[i]) / (2.0f * FD_STEP);
+        if (dip) {
+            dip_block(p, tp, a);
+            dip_block(p, tm, b);
+        } else {
+            mag_block(p, tp, a);
+            mag_block(p, tm, b);
         }
-        dip_block(p, tp, a);
-        dip_block(p, tm, b);
-        for (int i = 0; i < N_DIP; i++) {
-            jd[k][i] = (a[i] - b[i]) / (2.0f * FD_STEP);
+        for (int i = 0; i < rows; i++) {
+            j[k][i] = (a[i] - b[i]) / (2.0f * FD_STEP);
         }
     }
-    memset(tri, 0, sizeof(float) * (NCOL * (NCOL + 1) / 2));
     float row[NCOL];
-    for (int i = 0; i < N_MAG; i++) {
+    for (int i = 0; i < rows; i++) {
         for (int k = 0; k < NP; k++) {
-            row[k] = p->wm * jm[k][i];
+            row[k] = weight * j[k][i];
         }
-        row[NP] = p->wm * r0m[i];
+        row[NP] = weight * r0[i];
         linalg_qr_add_row(tri, NCOL, row);
     }
-    for (int i = 0; i < N_DIP; i++) {
-        for (int k = 0; k < NP; k++) {
-            row[k] = p->wd * jd[k][i];
-        }
-        row[NP] = p->wd * r0d[i];
-        linalg_qr_add_row(tri, NCOL, row);
-    }
+}
+
+/* Fold the weighted data rows (and, with priors, the prior rows) at θ into a packed
+ * NCOL-column triangle: columns 0..NP-1 the Jacobian, column NP the residual. */
+static void build(const struct problem *p, const float *t, int with_priors, float *tri)
+{
+    memset(tri, 0, sizeof(float) * (NCOL * (NCOL + 1) / 2));
+    fold_block(p, t, 0, tri);
+    fold_block(p, t, 1, tri);
+    float row[NCOL];
     if (!with_priors) {
         return;
     }
@@ -326,11 +333,75 @@ static float heading_sigma_deg(const struct problem *p, const float *t, float co
     return sqrtf(ss / (float)count);
 }
 
+/* Data-only standard errors of θ (sd) and of the rotation about the vertical,
+ * (W12 − W21)/2, in deg (its heading effect is itself). noinline: the covariance's frame
+ * is not on the stack with the solve's. */
+__attribute__((noinline)) static float data_only_errors(const struct problem *p, const float *t, float *sd)
+{
+    float cov[NP][NP];
+    std_errors(p, t, 0, sd, cov);
+    float rot_var = 0.25f * (cov[T_W12][T_W12] + cov[T_W21][T_W21] - 2.0f * cov[T_W12][T_W21]);
+    return sqrtf(fmaxf(rot_var, 0.0f)) * DEG_PER_RAD;
+}
+
+/* The reported 1-σ heading error from the covariance with the priors p holds. noinline as
+ * above. */
+__attribute__((noinline)) static float predicted_sigma_deg(const struct problem *p, const float *t, float horiz_ut,
+                                                           float vert_ut, float tilt_deg)
+{
+    float cov[NP][NP], sd[NP];
+    std_errors(p, t, 1, sd, cov);
+    return heading_sigma_deg(p, t, cov, horiz_ut, vert_ut, tilt_deg);
+}
+
 /* Data-only determination: the heading effect of one standard error at the test tilt. */
 static int determined(float std_theta, float effect_ut_per_unit, float horiz_ut)
 {
     float effect_rad = std_theta * effect_ut_per_unit * sinf(CAL_DECK_EVAL_TILT_DEG * RAD_PER_DEG) / horiz_ut;
     return isfinite(effect_rad) && effect_rad * DEG_PER_RAD <= CAL_DECK_TERM_MAX_DEG;
+}
+
+struct points_judgement {
+    float scale;            /* applied to W: the horizontal field is the 2-D fit's again */
+    float horiz_ut, vert_ut, residual_rms_ut, coverage_pct, gap_deg;
+};
+
+/* The retained points through the correction, levelled: mean horizontal field and vertical
+ * component, the horizontal residual, the headings' coverage. F was fixed from the start's
+ * vertical (hz at its prior): a scale only, so *w is rescaled to the 2-D fit's horizontal
+ * field horiz0 (as the level path reports it). noinline (as in factory_solve_sensor.c):
+ * its point buffer is then never on the stack together with the solve's frames. */
+__attribute__((noinline)) static void judge_points(mat3f_t *w, vec3f_t h, const vec3f_t *mag_ut, const vec3f_t *acc_g, int n, float horiz0,
+                         struct points_judgement *out)
+{
+    vec3f_t level[CAL_POINT_BUFFER_MAX];
+    float hsum = 0.0f, vsum = 0.0f;
+    for (int i = 0; i < n; i++) {
+        struct attitude att;
+        attitude_compute(acc_g[i], mat3f_mul_vec(w, vec3f_sub(mag_ut[i], h)), &att);
+        level[i] = att.level_mag;
+        hsum += hypotf(att.level_mag.x, att.level_mag.y);
+        vsum += att.level_mag.z;
+    }
+    float horiz = hsum / (float)n, vert = vsum / (float)n;
+    float c = (horiz > 0.0f && isfinite(horiz)) ? horiz0 / horiz : 1.0f;
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            w->m[i][j] *= c;
+        }
+    }
+    float ss = 0.0f;
+    for (int i = 0; i < n; i++) {
+        level[i] = vec3f_scale(level[i], c);
+        float r = hypotf(level[i].x, level[i].y) - horiz * c;
+        ss += r * r;
+    }
+    out->scale = c;
+    out->horiz_ut = horiz * c;
+    out->vert_ut = vert * c;
+    out->residual_rms_ut = sqrtf(ss / (float)n);
+    struct ellipse_solution ident = {0.0f, 0.0f, {{1.0f, 0.0f}, {0.0f, 1.0f}}, out->horiz_ut, 1.0f, 0.0f};
+    out->coverage_pct = cal_plane_coverage_pct(&ident, level, n, &out->gap_deg);
 }
 
 static enum cal_reason fail(struct cal_result *io, enum cal_reason why)
@@ -396,12 +467,8 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
     }
     /* What the data alone determine; hold the rest at the prior and solve again. */
     float sd[NP];
-    float cov[NP][NP];
-    std_errors(&p, t, 0, sd, cov);
+    float rot_sd_deg = data_only_errors(&p, t, sd);
     int hold = 0;
-    /* The rotation about the vertical, (W12 − W21)/2: its heading effect is itself. */
-    float rot_var = 0.25f * (cov[T_W12][T_W12] + cov[T_W21][T_W21] - 2.0f * cov[T_W12][T_W21]);
-    float rot_sd_deg = sqrtf(fmaxf(rot_var, 0.0f)) * DEG_PER_RAD;
     if (isfinite(rot_sd_deg) && rot_sd_deg <= CAL_DECK_TERM_MAX_DEG && isfinite(sd[T_W12])) {
         info->rotation_fitted = 1;
     } else {
@@ -446,49 +513,19 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
     if (!(info->dip_rms <= CAL_DECK_MAX_DIP_RMS)) {
         return fail(io, CAL_FAIL_ACCELERATION);   /* the tilt is unusable */
     }
-    /* Retained points through the correction, levelled: horizontal field, its residual,
-     * the vertical component, the headings' coverage. */
-    vec3f_t level[CAL_POINT_BUFFER_MAX];
-    float hsum = 0.0f, vsum = 0.0f;
-    for (int i = 0; i < n; i++) {
-        struct attitude att;
-        attitude_compute(acc_g[i], mat3f_mul_vec(&w, vec3f_sub(mag_ut[i], h)), &att);
-        level[i] = att.level_mag;
-        hsum += hypotf(att.level_mag.x, att.level_mag.y);
-        vsum += att.level_mag.z;
-    }
-    float horiz = hsum / (float)n, vert = vsum / (float)n;
-    const float horiz_fit = horiz, vert_fit = vert;   /* at the scale of θ */
-    /* F was fixed from the start's vertical (hz at its prior): a scale only. Rescale so
-     * the horizontal field is the 2-D fit's again (as the level path reports it). */
-    if (horiz > 0.0f && isfinite(horiz)) {
-        float c = horiz0 / horiz;
-        for (int i = 0; i < 3; i++) {
-            for (int j = 0; j < 3; j++) {
-                w.m[i][j] *= c;
-            }
-        }
-        for (int i = 0; i < n; i++) {
-            level[i] = vec3f_scale(level[i], c);
-        }
-        horiz *= c;
-        vert *= c;
-    }
-    float ss = 0.0f;
-    for (int i = 0; i < n; i++) {
-        float r = hypotf(level[i].x, level[i].y) - horiz;
-        ss += r * r;
-    }
+    /* Retained points through the correction: scale, residual, coverage. */
+    struct points_judgement pj;
+    judge_points(&w, h, mag_ut, acc_g, n, horiz0, &pj);
+    const float horiz = pj.horiz_ut, vert = pj.vert_ut;
+    const float horiz_fit = horiz / pj.scale, vert_fit = vert / pj.scale;   /* at the scale of θ */
     struct cal_quality *q = &io->quality;
-    q->residual_rms_ut = sqrtf(ss / (float)n);
+    q->residual_rms_ut = pj.residual_rms_ut;
     q->residual_pct = 100.0f * q->residual_rms_ut / horiz;
     if (!(q->residual_pct <= max_residual_pct)) {
         return fail(io, CAL_FAIL_RESIDUAL_TOO_LARGE);
     }
-    struct ellipse_solution ident = {0.0f, 0.0f, {{1.0f, 0.0f}, {0.0f, 1.0f}}, horiz, 1.0f, 0.0f};
-    float gap;
-    q->coverage_pct = cal_plane_coverage_pct(&ident, level, n, &gap);
-    if (!(gap <= max_gap_deg)) {
+    q->coverage_pct = pj.coverage_pct;
+    if (!(pj.gap_deg <= max_gap_deg)) {
         return fail(io, CAL_FAIL_POOR_COVERAGE);
     }
     struct onsite_params params;
@@ -500,9 +537,8 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
      * uncertainty of its prior into the tilted attitudes. */
     memcpy(p.prior_w, weak_w, sizeof weak_w);
     p.rot_w = info->rotation_fitted ? 1.0f / PRIOR_SIGMA_ROT : HOLD_WEIGHT;   /* held: reported apart */
-    std_errors(&p, t, 1, sd, cov);
     float tilt_eval = fminf(fmaxf(tilt_max_deg, 0.0f), CAL_DECK_TILT_LIMIT_DEG);
-    info->heading_sigma_deg = heading_sigma_deg(&p, t, cov, horiz_fit, vert_fit, tilt_eval);
+    info->heading_sigma_deg = predicted_sigma_deg(&p, t, horiz_fit, vert_fit, tilt_eval);
     io->params = params;
     io->soft_w = w;
     io->hard_iron_ut = h;
