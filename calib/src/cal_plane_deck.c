@@ -548,3 +548,34 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
     q->reason = CAL_OK;
     return CAL_OK;
 }
+
+void cal_deck_hz_est_init(struct cal_deck_hz_est *e)
+{
+    memset(e, 0, sizeof *e);
+}
+
+void cal_deck_hz_est_add(struct cal_deck_hz_est *e, float px, float py, float tx, float ty)
+{
+    if (!isfinite(px) || !isfinite(py) || !isfinite(tx) || !isfinite(ty)) {
+        return;
+    }
+    if (e->n > 0) {
+        float dtx = tx - e->last_tx, dty = ty - e->last_ty;
+        e->sum_pt += (px - e->last_px) * dtx + (py - e->last_py) * dty;
+        e->sum_tt += dtx * dtx + dty * dty;
+    }
+    e->last_px = px;
+    e->last_py = py;
+    e->last_tx = tx;
+    e->last_ty = ty;
+    e->n++;
+}
+
+float cal_deck_hz_est_ut(const struct cal_deck_hz_est *e)
+{
+    if (!(e->sum_tt >= CAL_DECK_HZ_EST_MIN_TT)) {
+        return 0.0f;
+    }
+    float hz = e->sum_pt / e->sum_tt;
+    return (isfinite(hz) && fabsf(hz) < ELLIPSOID_MAX_SAMPLE_UT) ? hz : 0.0f;
+}

@@ -19,6 +19,7 @@ void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expec
     ellipsoid_acc_init(&s->acc, s->expected_field_ut);
     ellipse_acc_init(&s->plane_acc, s->expected_field_ut);
     cal_circle_tracker_init(&s->tracker);
+    cal_deck_hz_est_init(&s->hz_est);
     if (mode == ONSITE_PLANE_CIRCLE) {
         cal_point_buffer_init_planar(&s->points.carrier);
     } else if (mode == ONSITE_PLANE_POINTS) {

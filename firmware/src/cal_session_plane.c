@@ -19,10 +19,18 @@ int session_plane_circle_sample(struct cal_session *s, const struct compass_read
     if (u.att.flags & (ATT_ACC_INVALID | ATT_MAG_INVALID)) {
         return 0;
     }
+    /* On a rolling deck the vertical hard iron smears the levelled trace by hz·t (t: the
+     * levelled carrier z axis); the tracker and the 2-D start follow it with hz removed
+     * (0 on a level turn). */
+    struct attitude z_axis;
+    attitude_compute(u.acc_carrier_g, vec3f(0.0f, 0.0f, 1.0f), &z_axis);
+    cal_deck_hz_est_add(&s->hz_est, u.att.level_mag.x, u.att.level_mag.y, z_axis.level_mag.x, z_axis.level_mag.y);
+    const float hz = cal_deck_hz_est_ut(&s->hz_est);
+    const float px = u.att.level_mag.x - hz * z_axis.level_mag.x, py = u.att.level_mag.y - hz * z_axis.level_mag.y;
     /* Up to the deck's tilt limit: a rolling deck is tilted most of the time. */
-    unsigned flags = cal_circle_tracker_add(&s->tracker, u.att.level_mag.x, u.att.level_mag.y, u.att.pitch_deg,
-                                            u.att.roll_deg, CAL_DECK_TILT_LIMIT_DEG);
-    if (!(flags & CIRCLE_TILTED) && ellipse_acc_add(&s->plane_acc, u.att.level_mag.x, u.att.level_mag.y) == CAL_OK) {
+    unsigned flags = cal_circle_tracker_add(&s->tracker, px, py, u.att.pitch_deg, u.att.roll_deg,
+                                            CAL_DECK_TILT_LIMIT_DEG);
+    if (!(flags & CIRCLE_TILTED) && ellipse_acc_add(&s->plane_acc, px, py) == CAL_OK) {
         float scale = (s->expected_field_ut > 0.0f) ? s->expected_field_ut : u.field_ut;
         cal_point_buffer_offer(&s->points.carrier, u.mag_carrier_ut, u.acc_carrier_g, CAL_PLANE_MIN_STEP_FRAC * scale);
         /* The rolling-deck fit's moments (carrier frame; unused by a level turn). */
@@ -65,23 +73,25 @@ static enum cal_reason circle_solve(struct cal_session *s)
     if (t->too_fast > 0 && t->max_step_deg > CAL_PLANE_MAX_STEP_DEG) {
         return CAL_FAIL_TOO_FAST;
     }
-    /* At END the turn may be just short of 360° (the tracker counts chords, so it lags by
-     * one chord of a few degrees); the solver's own heading-gap test (≤ 30°) decides the
-     * rest. Automatic END comes at a full 360°. */
-    if (fabsf(t->unwrapped_deg) < CAL_PLANE_END_MIN_TURN_DEG) {
-        return CAL_FAIL_INCOMPLETE_TURN;
-    }
     /* A platform tilted on average is not a level turn, rolling or not. */
     const float n_acc = (float)(t->samples > 0 ? t->samples : 1);
     if (fabsf(t->pitch_sum_deg / n_acc) > CAL_PLANE_TILT_LIMIT_DEG ||
         fabsf(t->roll_sum_deg / n_acc) > CAL_PLANE_TILT_LIMIT_DEG) {
         return CAL_FAIL_NOT_LEVEL;
     }
+    /* At END the turn may be just short of 360° (the tracker counts chords, so it lags by
+     * one chord of a few degrees); the solver's own heading-gap test (≤ 30°) decides the
+     * rest. Automatic END comes at a full 360°. On a rolling deck the tracker can lose part
+     * of the turn while the running hz is still settling (the first few roll periods):
+     * there the corrected headings' gap (≤ CAL_DECK_MAX_GAP_DEG) judges the turn. */
+    const float tilt_rms_deg = sqrtf(t->tilt_sq_sum_deg2 / n_acc);
+    const int deck = tilt_rms_deg >= CAL_DECK_MIN_TILT_RMS_DEG;
+    if (!deck && fabsf(t->unwrapped_deg) < CAL_PLANE_END_MIN_TURN_DEG) {
+        return CAL_FAIL_INCOMPLETE_TURN;
+    }
     struct cal_plane_options opt;
     plane_options(s, &opt);
     const struct cal_point_buffer *p = &s->points.carrier;
-    const float tilt_rms_deg = sqrtf(t->tilt_sq_sum_deg2 / n_acc);
-    const int deck = tilt_rms_deg >= CAL_DECK_MIN_TILT_RMS_DEG;
     const float max_residual_pct = opt.max_residual_pct;
     s->deck.used = 0;
     s->deck.tilt_rms_deg = tilt_rms_deg;

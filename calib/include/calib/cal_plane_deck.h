@@ -56,6 +56,26 @@
 #define CAL_DECK_MAX_DIP_RMS 0.01f
 #define CAL_DECK_PARAMS 12
 
+/* While a rolling turn is collected, the vertical hard iron tilts into the levelled
+ * horizontal field: p = p_true + hz·t, with t the levelled horizontal part of the carrier's
+ * z axis. The roll changes t much faster than the turn changes p_true, so the sample-to-
+ * sample changes give hz by regression, Σ Δp·Δt / Σ |Δt|², and the circle tracker and the
+ * 2-D start follow p − hz·t instead of a trace the roll smears by hz·sin τ. O(1). */
+struct cal_deck_hz_est {
+    float last_px, last_py, last_tx, last_ty;
+    float sum_pt, sum_tt;
+    int n;
+};
+/* Σ |Δt|² (rad²) before the estimate is used: about 2 s of a ±10° roll at 0.15 Hz, three
+ * times what accelerometer noise gives a level turn in a minute. */
+#define CAL_DECK_HZ_EST_MIN_TT 2e-4f
+
+void cal_deck_hz_est_init(struct cal_deck_hz_est *e);
+/* One sample: levelled horizontal field (px, py) µT and of the carrier z axis (tx, ty). */
+void cal_deck_hz_est_add(struct cal_deck_hz_est *e, float px, float py, float tx, float ty);
+/* The running hz (µT); 0 until enough tilt change was seen. */
+float cal_deck_hz_est_ut(const struct cal_deck_hz_est *e);
+
 /* Where hz came from. */
 enum cal_deck_hz {
     CAL_DECK_HZ_ZERO = 0,      /* not determined, no expected field: 0 */

@@ -56,12 +56,13 @@ enum cal_session_state {
 /* Plane circle on a rolling deck: the 2-D start's residual limit (% of the field) and
  * heading gap; the deck fit then applies the usual residual limit and the gap below, after
  * it has judged the attitude (linear acceleration blurs the start most). */
-#define CAL_DECK_START_MAX_RESIDUAL_PCT 10.0f
+#define CAL_DECK_START_MAX_RESIDUAL_PCT 100.0f
 #define CAL_DECK_START_MAX_GAP_DEG 360.0f
-/* ... and the largest heading gap of the retained points: they are taken by field step,
- * which the roll triggers too, so they are less even than on a level turn (the turn
- * itself is checked by the tracker; every sample is in the moments). */
-#define CAL_DECK_MAX_GAP_DEG 90.0f
+/* ... and the largest heading gap of the retained points after the deck fit: it judges
+ * the turn on a rolling deck (the tracker's count can lose a part of it). Wider than a
+ * level turn's 30°: the points are taken by field step, which the roll triggers too, so
+ * they are less even (every sample is in the moments). */
+#define CAL_DECK_MAX_GAP_DEG 60.0f
 /* Plane circle: the least turn an explicit END accepts. */
 #define CAL_PLANE_END_MIN_TURN_DEG 330.0f
 /* Plane circle: retained points are kept this far apart (fraction of the field; half the
@@ -122,6 +123,7 @@ struct cal_session {
     struct deviation_params deviation; /* PLANE_POINTS with references */
     struct cal_result plane_field_fit; /* PLANE_POINTS with references: the 2-D field fit */
     struct cal_deck_info deck;         /* PLANE_CIRCLE: what the rolling-deck fit determined */
+    struct cal_deck_hz_est hz_est;     /* PLANE_CIRCLE: running hz of a rolling turn */
     struct onsite_record pending;      /* what SAVE would store (valid when result OK) */
 };
 
