@@ -305,6 +305,14 @@ add_test(NAME replay_prediction_distribution
             --sim $<TARGET_FILE:compass-sim> --gen $<TARGET_FILE:scenario-gen> --scenarios ${SCN}
             --cases 16 --seed 3 --min-share 0.9)
 set_tests_properties(replay_prediction_distribution PROPERTIES TIMEOUT 300)
+# The same for PLANE_CIRCLE on a rolling deck (issue 10 parts 2 and 4: ±10° roll, ±6°
+# pitch at random 0.1-0.2 Hz, judged within ±10°): 12 cases, seed 3 (9 judged, all inside;
+# the 120-case distribution, 91-94 % inside, is in docs/benchmarks.md).
+add_test(NAME replay_prediction_distribution_deck
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/prediction_distribution.py
+            --sim $<TARGET_FILE:compass-sim> --gen $<TARGET_FILE:scenario-gen> --scenarios ${SCN}
+            --mode PLANE_DECK --cases 12 --seed 3 --min-share 0.9)
+set_tests_properties(replay_prediction_distribution_deck PROPERTIES TIMEOUT 300)
 
 # Issue 10's table, the high-dip case: dip 76°, 0.8 mg of accelerometer offset left after
 # the factory correction. The accelerometer dominates here (tilt error × tan dip); the
