@@ -216,7 +216,7 @@ static int gauss_newton(struct problem *p, float *t, int iterations)
         p->wm = 1.0f / fmaxf(rm, SIGMA_FLOOR_UT);
         p->wd = 1.0f / fmaxf(rd, SIGMA_FLOOR_UT);
         build(p, t, 1, tri);
-        float delta[NP];
+        float delta[NP] = {0};
         float big = 0.0f;
         for (int i = NP - 1; i >= 0; i--) {
             float s = -tri[linalg_tri_index(NCOL, i, NP)];
