@@ -18,21 +18,22 @@ void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expec
     s->mode = mode;
     s->expected_field_ut = (expected_field_ut > 0.0f) ? expected_field_ut : 0.0f;
     s->expected_dip_deg = expected_dip_deg;
+    ellipsoid_acc_init(&s->acc, s->expected_field_ut);
+    if (mode == ONSITE_SPACE_POINTS) {
+        cal_rotation_acc_init_static(&s->rot_acc, s->expected_field_ut);
+    } else {
+        cal_rotation_acc_init(&s->rot_acc, s->expected_field_ut); /* rotation, rolling deck */
+    }
     if (mode == ONSITE_PLANE_CIRCLE || mode == ONSITE_PLANE_POINTS) {
         ellipse_acc_init(&s->plane_acc, s->expected_field_ut);
         cal_circle_tracker_init(&s->tracker);
+        cal_deck_hz_est_init(&s->hz_est);
         if (mode == ONSITE_PLANE_CIRCLE) {
             cal_point_buffer_init_planar(&s->points.carrier);
         } else {
             cal_point_buffer_init(&s->points.carrier);
         }
     } else {
-        ellipsoid_acc_init(&s->acc, s->expected_field_ut);
-        if (mode == ONSITE_SPACE_POINTS) {
-            cal_rotation_acc_init_static(&s->rot_acc, s->expected_field_ut);
-        } else {
-            cal_rotation_acc_init(&s->rot_acc, s->expected_field_ut);
-        }
         cal_acc_offset_init(&s->acc_offset_acc);
         cal_direction_cells_init(&s->cells);
     }

@@ -17,6 +17,7 @@
 #include "calib/cal_deviation.h"
 #include "calib/cal_ellipse.h"
 #include "calib/cal_plane.h"
+#include "calib/cal_plane_deck.h"
 #include "calib/cal_quality.h"
 #include "calib/cal_space.h"
 #include "calib/cal_space_moments.h"
@@ -61,6 +62,16 @@ enum cal_session_state {
 #define CAL_PROGRESS_PERIOD_US 1000000u
 /* Plane circle: more than this share of samples too tilted fails the turn. */
 #define CAL_PLANE_MAX_BAD_SHARE 0.2f
+/* Plane circle on a rolling deck: the 2-D start's residual limit (% of the field) and
+ * heading gap; the deck fit then applies the usual residual limit and the gap below, after
+ * it has judged the attitude (linear acceleration blurs the start most). */
+#define CAL_DECK_START_MAX_RESIDUAL_PCT 100.0f
+#define CAL_DECK_START_MAX_GAP_DEG 360.0f
+/* ... and the largest heading gap of the retained points after the deck fit: it judges
+ * the turn on a rolling deck (the tracker's count can lose a part of it). Wider than a
+ * level turn's 30°: the points are taken by field step, which the roll triggers too, so
+ * they are less even (every sample is in the moments). */
+#define CAL_DECK_MAX_GAP_DEG 60.0f
 /* Plane circle: the least turn an explicit END accepts. */
 #define CAL_PLANE_END_MIN_TURN_DEG 330.0f
 /* Plane circle: retained points are kept this far apart (fraction of the field; half the
@@ -111,13 +122,15 @@ struct cal_session {
     float point_var_sum_ut2;     /* Σ over accepted captures of the per-axis variance of the mean */
     int ref_count;
     uint64_t next_progress_us;
-    /* What one mode collects (the others' state shares the memory). */
+    /* Moments of the space modes (sensor frame) and of the rolling-deck fit of a plane
+     * circle (carrier frame): O(1) whatever the number of samples (issue 10). */
+    struct ellipsoid_acc acc;          /* every accepted sample / point */
+    struct cal_rotation_acc rot_acc;   /* g⊗m moments for the rotation step (SPACE_POINTS:
+                                          static, with u) */
+    /* What one mode collects besides (the others' state shares the memory). */
     union {
-        /* Space modes: moments only, O(1) whatever the number of samples (issue 10). */
+        /* Space modes. */
         struct {
-            struct ellipsoid_acc acc;          /* every accepted sample / point */
-            struct cal_rotation_acc rot_acc;   /* g⊗m moments for the rotation step, sensor frame
-                                                  (SPACE_POINTS: static, with u) */
             struct cal_acc_offset_acc acc_offset_acc; /* SPACE_POINTS: gravity moments */
             float point_acc_var_sum_g2;        /* point_var_sum_ut2 for the accelerometer */
             struct cal_direction_cells cells;  /* coverage */
@@ -140,6 +153,8 @@ struct cal_session {
     struct cal_acc_offset_result acc_offset; /* SPACE_POINTS: the accelerometer offset step */
     struct deviation_params deviation; /* PLANE_POINTS with references */
     struct cal_result plane_field_fit; /* PLANE_POINTS with references: the 2-D field fit */
+    struct cal_deck_info deck;         /* PLANE_CIRCLE: what the rolling-deck fit determined */
+    struct cal_deck_hz_est hz_est;     /* PLANE_CIRCLE: running hz of a rolling turn */
     struct onsite_record pending;      /* what SAVE would store (valid when result OK) */
     struct cal_solve_job job;          /* while CAL_SESSION_SOLVING */
 };
