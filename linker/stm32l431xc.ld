@@ -21,11 +21,12 @@ _stack_size = 0x1800;
 _ram_budget = 16K;
 /* The image budget: code and constants (vectors, text, rodata, unwind tables and the .data
  * initialisers), so growth is caught at link time (tools/memory_report.py prints the
- * figures). It was 64 KiB for the core alone; with the factory solve (14 KiB), the NMEA
- * 2000 node (7 KiB) and the sensor drivers (4 KiB) the image is 82 KiB after issue 15's
- * diet (LTO, own sin/cos, no 64-bit division), so the budget is 84 KiB of the 240 KiB the
- * chip leaves for the image (docs/benchmarks.md: what each feature costs). */
-_image_budget = 84K;
+ * figures and reads this symbol). It was 64 KiB for the core alone; with the factory solve
+ * (14 KiB), the NMEA 2000 node (7 KiB), the sensor drivers (4 KiB) and the rolling-deck
+ * fit (6 KiB) the image is about 95 KiB after issue 15's diet (LTO, own sin/cos, no 64-bit
+ * division), so the budget is 100 KiB of the 240 KiB the chip leaves for the image
+ * (docs/benchmarks.md: what each feature costs). */
+_image_budget = 100K;
 
 MEMORY
 {

@@ -5,7 +5,7 @@ docs/ can quote one table instead of drifting numbers.
     tools/memory_report.py --elf firmware.elf --sizes memory_sizes.c.obj --stack-report OUT.txt
 
 Prints a Markdown table: flash used by the image (code + constants + .data initialisers)
-against its image budget (the linker script's _image_budget, 84 KiB), static RAM (.data + .bss), the reserved stack, the target's sizes
+against its image budget (the linker script's _image_budget, read from the ELF), static RAM (.data + .bss), the reserved stack, the target's sizes
 of struct app, struct cal_session and struct compass_model (nm -S of an object compiled
 with the image's flags), and the worst-case stack (tools/stack_report.py's output).
 """
@@ -35,6 +35,16 @@ def symbol_sizes(obj, nm):
     return sizes
 
 
+def linker_symbol(elf, nm, name):
+    """The value of an absolute linker-script symbol (e.g. _image_budget), or None."""
+    out = subprocess.run([nm, elf], capture_output=True, text=True, check=True).stdout
+    for line in out.splitlines():
+        f = line.split()
+        if len(f) == 3 and f[2] == name:
+            return int(f[0], 16)
+    return None
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--elf", required=True)
@@ -42,8 +52,11 @@ def main():
     ap.add_argument("--stack-report", required=True, help="output of tools/stack_report.py")
     ap.add_argument("--size", default="arm-none-eabi-size")
     ap.add_argument("--nm", default="arm-none-eabi-nm")
-    ap.add_argument("--budget", type=int, default=84 * 1024)
+    ap.add_argument("--budget", type=int, default=None,
+                    help="image budget in bytes (default: the linker script's _image_budget)")
     a = ap.parse_args()
+    if a.budget is None:
+        a.budget = linker_symbol(a.elf, a.nm, "_image_budget") or 64 * 1024
 
     sec = sections(a.elf, a.size)
     flash = sum(sec.get(s, 0) for s in (".isr_vector", ".text", ".ARM.extab", ".ARM.exidx", ".data"))

@@ -35,9 +35,9 @@ void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expec
         }
     } else {
         cal_acc_offset_init(&s->acc_offset_acc);
+        s->acc_offset.status = CAL_ACC_OFFSET_TOO_FEW;
         cal_direction_cells_init(&s->cells);
     }
-    s->acc_offset.status = CAL_ACC_OFFSET_TOO_FEW;
     cal_quality_reset(&s->result.quality);
     s->next_progress_us = now_us + CAL_PROGRESS_PERIOD_US;
 }

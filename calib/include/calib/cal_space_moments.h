@@ -52,12 +52,17 @@ struct cal_space_moments_work {
     const struct cal_space_options *opt;
     struct cal_result *out;
     float expected;
-    struct ellipsoid_solution full, sphere, sol;
+    struct ellipsoid_solution sol;
     enum cal_reason r_full, r_sphere;
     int use_sphere, rotation_done, predict_ok;
     float rms_full, rms_sphere, rot_se_deg, noise_ut, dip_for_error;
     mat3f_t rot;
-    struct cal_predict_state predict;
+    union {
+        struct {
+            struct ellipsoid_solution full, sphere;   /* the two fits, until the choice */
+        };
+        struct cal_predict_state predict;         /* from the covariance on */
+    };
 };
 enum cal_reason cal_space_moments_stage_begin(struct cal_space_moments_work *w, const struct ellipsoid_acc *acc,
                                               const struct cal_rotation_acc *rot,

@@ -118,7 +118,11 @@ struct cal_session {
     enum onsite_mode mode;
     float expected_field_ut;     /* 0: unknown */
     float expected_dip_deg;      /* valid when expected_field_ut > 0 */
-    struct cal_capture capture;
+    /* A POINT capture while collecting; the solve job while solving (never both). */
+    union {
+        struct cal_capture capture;
+        struct cal_solve_job job;
+    };
     float point_var_sum_ut2;     /* Σ over accepted captures of the per-axis variance of the mean */
     int ref_count;
     uint64_t next_progress_us;
@@ -132,6 +136,7 @@ struct cal_session {
         /* Space modes. */
         struct {
             struct cal_acc_offset_acc acc_offset_acc; /* SPACE_POINTS: gravity moments */
+            struct cal_acc_offset_result acc_offset; /* SPACE_POINTS: the accelerometer offset step */
             float point_acc_var_sum_g2;        /* point_var_sum_ut2 for the accelerometer */
             struct cal_direction_cells cells;  /* coverage */
             vec3f_t last_accepted_mag_sensor_ut;
@@ -150,13 +155,11 @@ struct cal_session {
     };
     /* result */
     struct cal_result result;
-    struct cal_acc_offset_result acc_offset; /* SPACE_POINTS: the accelerometer offset step */
     struct deviation_params deviation; /* PLANE_POINTS with references */
     struct cal_result plane_field_fit; /* PLANE_POINTS with references: the 2-D field fit */
     struct cal_deck_info deck;         /* PLANE_CIRCLE: what the rolling-deck fit determined */
     struct cal_deck_hz_est hz_est;     /* PLANE_CIRCLE: running hz of a rolling turn */
     struct onsite_record pending;      /* what SAVE would store (valid when result OK) */
-    struct cal_solve_job job;          /* while CAL_SESSION_SOLVING */
 };
 
 /* Start a session in mode; expected_field_ut > 0 (and its dip) when the local field is
