@@ -333,6 +333,13 @@ static int calibrate_over_can(void)
     if (!r || strncmp(r, "$PMCL,CAL,RESULT,OK,", 20) != 0) {
         return -1;
     }
+    /* SPACE_POINTS then reports the accelerometer's share: the emulated ADXL355 has no
+     * offset, so the estimate is OK and near zero (docs/protocol.md CAL,ACC). */
+    r = vm_io_wait_reply(&reply_cursor, "$PMCL,CAL,ACC,", 5.0);
+    float ax = 99.0f, ay = 99.0f, az = 99.0f;
+    int acc_ok = r && sscanf(r, "$PMCL,CAL,ACC,OK,%f,%f,%f", &ax, &ay, &az) == 3 && fabsf(ax) < 0.3f &&
+                 fabsf(ay) < 0.3f && fabsf(az) < 0.3f;
+    vm_report(acc_ok, "cal.acc_offset", "%s", r ? r : "(no CAL,ACC)");
     /* Back to level before SAVE: the new correction restarts the attitude estimator, and
      * a step soon after that restart is averaged in over seconds (see docs/testing.md). */
     set_attitude(120.0, 0.0, 0.0, 1);
