@@ -27,18 +27,10 @@ enum { T_W11, T_W12, T_W21, T_W22, T_W13, T_W23, T_W31, T_W32, T_W33, T_HX, T_HY
 /* Weak prior (1 σ, rad) on the rotation about the vertical, (W12 − W21)/2. */
 #define PRIOR_SIGMA_ROT 0.05f
 
-struct problem {
-    const struct ellipsoid_acc *mag;
-    const struct cal_rotation_acc *dip;
-    float field_ut;          /* F: fixes the scale */
-    float s;                 /* unit of h in θ (the ellipsoid scale) */
-    float wm, wd;            /* block weights: 1 / residual RMS (µT) */
-    float prior[NP];
-    float prior_w[NP];       /* 1/σ of the prior; 0: none */
-    float rot_w;             /* 1/σ of the prior W12 = W21 (no rotation about the vertical) */
-};
 
-static void unpack(const struct problem *p, const float *t, mat3f_t *w, vec3f_t *h)
+
+
+static void unpack(const struct cal_plane_deck_problem *p, const float *t, mat3f_t *w, vec3f_t *h)
 {
     *w = (mat3f_t){{{t[T_W11], t[T_W12], t[T_W13]}, {t[T_W21], t[T_W22], t[T_W23]}, {t[T_W31], t[T_W32], t[T_W33]}}};
     *h = vec3f(p->s * t[T_HX], p->s * t[T_HY], p->s * t[T_HZ]);
@@ -58,7 +50,7 @@ static void tri_mul(const float *r, int n, const float *v, float *out)
 
 /* Magnitude block: R_e·v with v the quadric (|W(m − h)|² − F²)/(2F) in u = (m − c0)/se
  * (µT per sample, ≈ the error of |b|). */
-static void mag_block(const struct problem *p, const float *t, float *out)
+static void mag_block(const struct cal_plane_deck_problem *p, const float *t, float *out)
 {
     mat3f_t w;
     vec3f_t h;
@@ -78,7 +70,7 @@ static void mag_block(const struct problem *p, const float *t, float *out)
 }
 
 /* Dip block: T·w with w the coefficients of gᵀ·W·(m − h) on [g⊗u, g] (µT; V centred out). */
-static void dip_block(const struct problem *p, const float *t, float *out)
+static void dip_block(const struct cal_plane_deck_problem *p, const float *t, float *out)
 {
     mat3f_t w;
     vec3f_t h;
@@ -107,7 +99,7 @@ static float sumsq(const float *v, int n)
 }
 
 /* Block RMS per sample (µT) at θ. */
-static void block_rms(const struct problem *p, const float *t, float *rms_mag, float *rms_dip)
+static void block_rms(const struct cal_plane_deck_problem *p, const float *t, float *rms_mag, float *rms_dip)
 {
     float rm[N_MAG], rd[N_DIP];
     mag_block(p, t, rm);
@@ -119,7 +111,7 @@ static void block_rms(const struct problem *p, const float *t, float *rms_mag, f
 /* One block's rows (0: magnitude, 1: dip) at θ, weighted, folded into tri: Jacobian by
  * central differences (the blocks are polynomials of low degree in θ). One block at a time
  * keeps the stack small. */
-static void fold_block(const struct problem *p, const float *t, int dip, float *tri)
+static void fold_block(const struct cal_plane_deck_problem *p, const float *t, int dip, float *tri)
 {
     const int rows = dip ? N_DIP : N_MAG;
     const float weight = dip ? p->wd : p->wm;
@@ -158,7 +150,7 @@ static void fold_block(const struct problem *p, const float *t, int dip, float *
 
 /* Fold the weighted data rows (and, with priors, the prior rows) at θ into a packed
  * NCOL-column triangle: columns 0..NP-1 the Jacobian, column NP the residual. */
-static void build(const struct problem *p, const float *t, int with_priors, float *tri)
+static void build(const struct cal_plane_deck_problem *p, const float *t, int with_priors, float *tri)
 {
     memset(tri, 0, sizeof(float) * (NCOL * (NCOL + 1) / 2));
     fold_block(p, t, 0, tri);
@@ -206,42 +198,8 @@ static int tri_inverse(const float *tri, float inv[NP][NP])
     return 0;
 }
 
-/* Gauss–Newton with the current priors. Returns 0, or -1 on a non-finite step. */
-static int gauss_newton(struct problem *p, float *t, int iterations)
-{
-    float tri[NCOL * (NCOL + 1) / 2];
-    for (int it = 0; it < iterations; it++) {
-        float rm, rd;
-        block_rms(p, t, &rm, &rd);
-        p->wm = 1.0f / fmaxf(rm, SIGMA_FLOOR_UT);
-        p->wd = 1.0f / fmaxf(rd, SIGMA_FLOOR_UT);
-        build(p, t, 1, tri);
-        float delta[NP] = {0};
-        float big = 0.0f;
-        for (int i = NP - 1; i >= 0; i--) {
-            float s = -tri[linalg_tri_index(NCOL, i, NP)];
-            for (int k = i + 1; k < NP; k++) {
-                s -= tri[linalg_tri_index(NCOL, i, k)] * delta[k];
-            }
-            float d = tri[linalg_tri_index(NCOL, i, i)];
-            delta[i] = (fabsf(d) > 1e-20f) ? s / d : 0.0f;
-            if (!isfinite(delta[i])) {
-                return -1;
-            }
-            big = fmaxf(big, fabsf(delta[i]));
-        }
-        for (int k = 0; k < NP; k++) {
-            t[k] += delta[k];
-        }
-        if (big < 1e-5f) {   /* 1e-5 of the scale: far below the noise */
-            break;
-        }
-    }
-    return 0;
-}
-
 /* Standard errors (from the triangle built at θ) into sd[]; INFINITY where singular. */
-static void std_errors(const struct problem *p, const float *t, int with_priors, float *sd, float cov[NP][NP])
+static void std_errors(const struct cal_plane_deck_problem *p, const float *t, int with_priors, float *sd, float cov[NP][NP])
 {
     float tri[NCOL * (NCOL + 1) / 2];
     float inv[NP][NP];
@@ -279,7 +237,7 @@ static mat3f_t carrier_to_ned(float psi, float th, float ph)
                       {-st, ct * sf, ct * cf}}};
 }
 
-static float heading_with(const struct problem *p, const float *t, vec3f_t m, vec3f_t g)
+static float heading_with(const struct cal_plane_deck_problem *p, const float *t, vec3f_t m, vec3f_t g)
 {
     mat3f_t w;
     vec3f_t h;
@@ -289,69 +247,15 @@ static float heading_with(const struct problem *p, const float *t, vec3f_t m, ve
     return att.heading_deg;
 }
 
-/* 1-σ RMS heading error over 12 headings at level, at +tilt roll and at +tilt pitch,
- * propagated from cov (θ units) by central differences of the heading. */
-static float heading_sigma_deg(const struct problem *p, const float *t, float cov[NP][NP], float horiz_ut,
-                               float vert_ut, float tilt_deg)
-{
-    mat3f_t w, winv;
-    vec3f_t h;
-    unpack(p, t, &w, &h);
-    if (!mat3f_inverse(&w, &winv, 1e-6f)) {
-        return NAN;
-    }
-    float ss = 0.0f;
-    int count = 0;
-    for (int set = 0; set < 3; set++) {
-        float th = (set == 2) ? tilt_deg * RAD_PER_DEG : 0.0f;
-        float ph = (set == 1) ? tilt_deg * RAD_PER_DEG : 0.0f;
-        for (int k = 0; k < 12; k++) {
-            mat3f_t rnc = carrier_to_ned((float)k * 30.0f * RAD_PER_DEG, th, ph);
-            vec3f_t b = mat3f_tmul_vec(&rnc, vec3f(horiz_ut, 0.0f, vert_ut));
-            vec3f_t g = mat3f_tmul_vec(&rnc, vec3f(0.0f, 0.0f, 1.0f));
-            vec3f_t m = vec3f_add(mat3f_mul_vec(&winv, b), h);
-            /* Forward differences: the heading is smooth in θ and the figure needs only its
-             * size (half the cost of central ones). */
-            float grad[NP];
-            const float h0 = heading_with(p, t, m, g);
-            for (int j = 0; j < NP; j++) {
-                float tp[NP];
-                memcpy(tp, t, sizeof tp);
-                tp[j] += FD_STEP;
-                grad[j] = angle_wrap_180(heading_with(p, tp, m, g) - h0) / FD_STEP;
-            }
-            float var = 0.0f;
-            for (int i = 0; i < NP; i++) {
-                for (int j = 0; j < NP; j++) {
-                    var += grad[i] * cov[i][j] * grad[j];
-                }
-            }
-            ss += fmaxf(var, 0.0f);
-            count++;
-        }
-    }
-    return sqrtf(ss / (float)count);
-}
-
 /* Data-only standard errors of θ (sd) and of the rotation about the vertical,
  * (W12 − W21)/2, in deg (its heading effect is itself). noinline: the covariance's frame
  * is not on the stack with the solve's. */
-__attribute__((noinline)) static float data_only_errors(const struct problem *p, const float *t, float *sd)
+__attribute__((noinline)) static float data_only_errors(const struct cal_plane_deck_problem *p, const float *t, float *sd)
 {
     float cov[NP][NP];
     std_errors(p, t, 0, sd, cov);
     float rot_var = 0.25f * (cov[T_W12][T_W12] + cov[T_W21][T_W21] - 2.0f * cov[T_W12][T_W21]);
     return sqrtf(fmaxf(rot_var, 0.0f)) * DEG_PER_RAD;
-}
-
-/* The reported 1-σ heading error from the covariance with the priors p holds. noinline as
- * above. */
-__attribute__((noinline)) static float predicted_sigma_deg(const struct problem *p, const float *t, float horiz_ut,
-                                                           float vert_ut, float tilt_deg)
-{
-    float cov[NP][NP], sd[NP];
-    std_errors(p, t, 1, sd, cov);
-    return heading_sigma_deg(p, t, cov, horiz_ut, vert_ut, tilt_deg);
 }
 
 /* Data-only determination: the heading effect of one standard error at the test tilt. */
@@ -410,11 +314,32 @@ static enum cal_reason fail(struct cal_result *io, enum cal_reason why)
     return why;
 }
 
-enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const struct cal_rotation_acc *dip,
-                                      const vec3f_t *mag_ut, const vec3f_t *acc_g, int n, int hz_prior_known,
-                                      float tilt_rms_deg, float tilt_max_deg, float max_residual_pct,
-                                      float max_gap_deg, struct cal_result *io, struct cal_deck_info *info)
+/* The work's outcome so far: a failure ends it (io->quality.reason set as the one-go fit
+ * set it). */
+static enum cal_reason work_fail(struct cal_plane_deck_work *w, enum cal_reason why)
 {
+    w->phase = CAL_DECK_PHASE_DONE;
+    w->why = fail(w->io, why);
+    return w->why;
+}
+
+enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct ellipsoid_acc *mag,
+                                     const struct cal_rotation_acc *dip, const vec3f_t *mag_ut,
+                                     const vec3f_t *acc_g, int n, int hz_prior_known, float tilt_rms_deg,
+                                     float tilt_max_deg, float max_residual_pct, float max_gap_deg,
+                                     struct cal_result *io, struct cal_deck_info *info)
+{
+    memset(w, 0, sizeof *w);
+    w->mag_ut = mag_ut;
+    w->acc_g = acc_g;
+    w->n = n;
+    w->tilt_max_deg = tilt_max_deg;
+    w->max_residual_pct = max_residual_pct;
+    w->max_gap_deg = max_gap_deg;
+    w->io = io;
+    w->info = info;
+    w->phase = CAL_DECK_PHASE_DONE;
+    w->why = CAL_OK;
     memset(info, 0, sizeof *info);
     info->hz_source = hz_prior_known ? CAL_DECK_HZ_EXPECTED : CAL_DECK_HZ_ZERO;
     info->tilt_rms_deg = tilt_rms_deg;
@@ -423,7 +348,7 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
     info->dip_rms = NAN;
     info->heading_sigma_deg = NAN;
     if (mag->count < 2 * NP || dip->count < 2 * NP || n < 5 || n > CAL_POINT_BUFFER_MAX) {
-        return fail(io, CAL_FAIL_TOO_FEW_POINTS);
+        return work_fail(w, CAL_FAIL_TOO_FEW_POINTS);
     }
     if (!(tilt_rms_deg >= CAL_DECK_MIN_TILT_RMS_DEG)) {
         /* A level turn: nothing the tilt could determine (and without tilt, shrinking the
@@ -440,113 +365,288 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
         vz += att.level_mag.z;
     }
     vz /= (float)n;
-    struct problem p;
-    memset(&p, 0, sizeof p);
-    p.mag = mag;
-    p.dip = dip;
-    p.field_ut = sqrtf(horiz0 * horiz0 + vz * vz);
-    p.s = mag->scale_ut;
-    if (!(p.field_ut > 1.0f) || !isfinite(p.field_ut)) {
-        return fail(io, CAL_FAIL_NUMERICAL);
+    w->horiz0 = horiz0;
+    struct cal_plane_deck_problem *p = &w->p;
+    p->mag = mag;
+    p->dip = dip;
+    p->field_ut = sqrtf(horiz0 * horiz0 + vz * vz);
+    p->s = mag->scale_ut;
+    if (!(p->field_ut > 1.0f) || !isfinite(p->field_ut)) {
+        return work_fail(w, CAL_FAIL_NUMERICAL);
     }
     const mat3f_t *w0 = &io->soft_w;
     const float w12 = 0.5f * (w0->m[0][1] + w0->m[1][0]);
-    float t[NP] = {w0->m[0][0], w12, w12, w0->m[1][1], 0.0f, 0.0f, 0.0f, 0.0f, 1.0f,
-                   io->hard_iron_ut.x / p.s, io->hard_iron_ut.y / p.s, io->hard_iron_ut.z / p.s};
+    const float t0[NP] = {w0->m[0][0], w12, w12, w0->m[1][1], 0.0f, 0.0f, 0.0f, 0.0f, 1.0f,
+                          io->hard_iron_ut.x / p->s, io->hard_iron_ut.y / p->s, io->hard_iron_ut.z / p->s};
+    memcpy(w->t, t0, sizeof w->t);
     for (int k = T_W13; k <= T_W33; k++) {
-        p.prior[k] = (k == T_W33) ? 1.0f : 0.0f;
-        p.prior_w[k] = 1.0f / PRIOR_SIGMA_W;
+        p->prior[k] = (k == T_W33) ? 1.0f : 0.0f;
+        p->prior_w[k] = 1.0f / PRIOR_SIGMA_W;
     }
-    p.prior[T_HZ] = t[T_HZ];
-    p.prior_w[T_HZ] = 1.0f / PRIOR_SIGMA_HZ;
-    p.rot_w = 1.0f / PRIOR_SIGMA_ROT;
-    float weak_w[NP];
-    memcpy(weak_w, p.prior_w, sizeof weak_w);
-    if (gauss_newton(&p, t, GN_ITER) != 0) {
-        return fail(io, CAL_FAIL_NUMERICAL);
+    p->prior[T_HZ] = w->t[T_HZ];
+    p->prior_w[T_HZ] = 1.0f / PRIOR_SIGMA_HZ;
+    p->rot_w = 1.0f / PRIOR_SIGMA_ROT;
+    memcpy(w->weak_w, p->prior_w, sizeof w->weak_w);
+    w->phase = CAL_DECK_PHASE_FIRST_RUN;
+    w->it = 0;
+    return CAL_OK;
+}
+
+/* One Gauss–Newton iteration with the current priors (the loop body of the one-go run).
+ * Returns 1 when the run goes on, 0 when it converged or ran its GN_ITER, -1 on a
+ * non-finite step. */
+static int gauss_newton_iteration(struct cal_plane_deck_problem *p, float *t)
+{
+    float tri[NCOL * (NCOL + 1) / 2];
+    float rm, rd;
+    block_rms(p, t, &rm, &rd);
+    p->wm = 1.0f / fmaxf(rm, SIGMA_FLOOR_UT);
+    p->wd = 1.0f / fmaxf(rd, SIGMA_FLOOR_UT);
+    build(p, t, 1, tri);
+    float delta[NP] = {0};
+    float big = 0.0f;
+    for (int i = NP - 1; i >= 0; i--) {
+        float s = -tri[linalg_tri_index(NCOL, i, NP)];
+        for (int k = i + 1; k < NP; k++) {
+            s -= tri[linalg_tri_index(NCOL, i, k)] * delta[k];
+        }
+        float d = tri[linalg_tri_index(NCOL, i, i)];
+        delta[i] = (fabsf(d) > 1e-20f) ? s / d : 0.0f;
+        if (!isfinite(delta[i])) {
+            return -1;
+        }
+        big = fmaxf(big, fabsf(delta[i]));
     }
-    /* What the data alone determine; hold the rest at the prior and solve again. */
+    for (int k = 0; k < NP; k++) {
+        t[k] += delta[k];
+    }
+    return (big < 1e-5f) ? 0 : 1;   /* 1e-5 of the scale: far below the noise */
+}
+
+/* What the data alone determine; hold the rest at the prior. Returns 1 when a second run
+ * is needed. */
+static int hold_decision(struct cal_plane_deck_work *w)
+{
+    struct cal_plane_deck_problem *p = &w->p;
+    float *t = w->t;
+    struct cal_deck_info *info = w->info;
+    const float horiz0 = w->horiz0;
     float sd[NP];
-    float rot_sd_deg = data_only_errors(&p, t, sd);
+    float rot_sd_deg = data_only_errors(p, t, sd);
     int hold = 0;
     if (isfinite(rot_sd_deg) && rot_sd_deg <= CAL_DECK_TERM_MAX_DEG && isfinite(sd[T_W12])) {
         info->rotation_fitted = 1;
     } else {
-        p.rot_w = HOLD_WEIGHT;
+        p->rot_w = HOLD_WEIGHT;
         hold = 1;
     }
-    info->hz_std_ut = sd[T_HZ] * p.s;
-    if (!determined(sd[T_HZ], p.s, horiz0)) {
-        p.prior_w[T_HZ] = HOLD_WEIGHT;
+    info->hz_std_ut = sd[T_HZ] * p->s;
+    if (!determined(sd[T_HZ], p->s, horiz0)) {
+        p->prior_w[T_HZ] = HOLD_WEIGHT;
         hold = 1;
     } else {
         info->hz_source = CAL_DECK_HZ_FITTED;
     }
     for (int k = T_W13; k <= T_W33; k++) {
-        if (determined(sd[k], p.field_ut, horiz0)) {
+        if (determined(sd[k], p->field_ut, horiz0)) {
             info->couplings_fitted++;
         } else {
-            p.prior_w[k] = HOLD_WEIGHT;
+            p->prior_w[k] = HOLD_WEIGHT;
             hold = 1;
         }
     }
     if (hold) {
         /* From the prior again for the held terms (the free solve may have wandered). */
         for (int k = 0; k < NP; k++) {
-            if (p.prior_w[k] >= HOLD_WEIGHT) {
-                t[k] = p.prior[k];
+            if (p->prior_w[k] >= HOLD_WEIGHT) {
+                t[k] = p->prior[k];
             }
         }
-        if (p.rot_w >= HOLD_WEIGHT) {
+        if (p->rot_w >= HOLD_WEIGHT) {
             t[T_W12] = t[T_W21] = 0.5f * (t[T_W12] + t[T_W21]);
         }
-        if (gauss_newton(&p, t, GN_ITER) != 0) {
-            return fail(io, CAL_FAIL_NUMERICAL);
-        }
     }
-    mat3f_t w;
-    vec3f_t h;
-    unpack(&p, t, &w, &h);
+    return hold;
+}
+
+int cal_plane_deck_iterate(struct cal_plane_deck_work *w)
+{
+    switch (w->phase) {
+    case CAL_DECK_PHASE_FIRST_RUN:
+    case CAL_DECK_PHASE_SECOND_RUN: {
+        int more = gauss_newton_iteration(&w->p, w->t);
+        if (more < 0) {
+            (void)work_fail(w, CAL_FAIL_NUMERICAL);
+            return 0;
+        }
+        w->it++;
+        if (more && w->it < GN_ITER) {
+            return 1;
+        }
+        w->it = 0;
+        w->phase = (w->phase == CAL_DECK_PHASE_FIRST_RUN) ? CAL_DECK_PHASE_HOLD : CAL_DECK_PHASE_FINISH;
+        return w->phase != CAL_DECK_PHASE_FINISH;
+    }
+    case CAL_DECK_PHASE_HOLD:
+        w->phase = hold_decision(w) ? CAL_DECK_PHASE_SECOND_RUN : CAL_DECK_PHASE_FINISH;
+        return w->phase != CAL_DECK_PHASE_FINISH;
+    default:
+        return 0;
+    }
+}
+
+enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
+{
+    if (w->phase != CAL_DECK_PHASE_FINISH) {
+        return w->why;   /* a level turn (CAL_OK, io unchanged) or a failure */
+    }
+    struct cal_plane_deck_problem *p = &w->p;
+    struct cal_result *io = w->io;
+    struct cal_deck_info *info = w->info;
+    unpack(p, w->t, &w->w, &w->h);
     float rm, rd;
-    block_rms(&p, t, &rm, &rd);
-    info->dip_rms = rd / p.field_ut;
+    block_rms(p, w->t, &rm, &rd);
+    info->dip_rms = rd / p->field_ut;
     if (!(info->dip_rms <= CAL_DECK_MAX_DIP_RMS)) {
-        return fail(io, CAL_FAIL_ACCELERATION);   /* the tilt is unusable */
+        return work_fail(w, CAL_FAIL_ACCELERATION);   /* the tilt is unusable */
     }
     /* Retained points through the correction: scale, residual, coverage. */
     struct points_judgement pj;
-    judge_points(&w, h, mag_ut, acc_g, n, horiz0, &pj);
-    const float horiz = pj.horiz_ut, vert = pj.vert_ut;
-    const float horiz_fit = horiz / pj.scale, vert_fit = vert / pj.scale;   /* at the scale of θ */
+    judge_points(&w->w, w->h, w->mag_ut, w->acc_g, w->n, w->horiz0, &pj);
+    w->horiz = pj.horiz_ut;
+    w->vert = pj.vert_ut;
+    w->horiz_fit = w->horiz / pj.scale;   /* at the scale of θ */
+    w->vert_fit = w->vert / pj.scale;
     struct cal_quality *q = &io->quality;
     q->residual_rms_ut = pj.residual_rms_ut;
-    q->residual_pct = 100.0f * q->residual_rms_ut / horiz;
-    if (!(q->residual_pct <= max_residual_pct)) {
-        return fail(io, CAL_FAIL_RESIDUAL_TOO_LARGE);
+    q->residual_pct = 100.0f * q->residual_rms_ut / w->horiz;
+    if (!(q->residual_pct <= w->max_residual_pct)) {
+        return work_fail(w, CAL_FAIL_RESIDUAL_TOO_LARGE);
     }
     q->coverage_pct = pj.coverage_pct;
-    if (!(pj.gap_deg <= max_gap_deg)) {
-        return fail(io, CAL_FAIL_POOR_COVERAGE);
+    if (!(pj.gap_deg <= w->max_gap_deg)) {
+        return work_fail(w, CAL_FAIL_POOR_COVERAGE);
     }
-    struct onsite_params params;
-    onsite_params_from_hard_soft(&params, &w, h);
-    if (!onsite_params_valid(&params)) {
-        return fail(io, CAL_FAIL_NUMERICAL);
+    onsite_params_from_hard_soft(&w->params, &w->w, w->h);
+    if (!onsite_params_valid(&w->params)) {
+        return work_fail(w, CAL_FAIL_NUMERICAL);
     }
     /* Covariance for the prediction: the weak priors only, so a held term carries the
      * uncertainty of its prior into the tilted attitudes. */
-    memcpy(p.prior_w, weak_w, sizeof weak_w);
-    p.rot_w = info->rotation_fitted ? 1.0f / PRIOR_SIGMA_ROT : HOLD_WEIGHT;   /* held: reported apart */
-    float tilt_eval = fminf(fmaxf(tilt_max_deg, 0.0f), CAL_DECK_TILT_LIMIT_DEG);
-    info->heading_sigma_deg = predicted_sigma_deg(&p, t, horiz_fit, vert_fit, tilt_eval);
-    io->params = params;
-    io->soft_w = w;
-    io->hard_iron_ut = h;
-    q->field_ut = horiz;
-    q->dip_deg = atan2f(vert, horiz) * DEG_PER_RAD;
-    q->heading_error_deg = info->heading_sigma_deg;
-    q->reason = CAL_OK;
+    memcpy(p->prior_w, w->weak_w, sizeof w->weak_w);
+    p->rot_w = info->rotation_fitted ? 1.0f / PRIOR_SIGMA_ROT : HOLD_WEIGHT;   /* held: reported apart */
+    w->tilt_eval = fminf(fmaxf(w->tilt_max_deg, 0.0f), CAL_DECK_TILT_LIMIT_DEG);
+    w->phase = CAL_DECK_PHASE_PREDICT_BEGIN;
     return CAL_OK;
+}
+
+void cal_plane_deck_predict_begin(struct cal_plane_deck_work *w)
+{
+    if (w->phase != CAL_DECK_PHASE_PREDICT_BEGIN) {
+        return;
+    }
+    float sd[NP];
+    /* Zeroed: a singular triangle leaves cov unwritten (sd then infinite). */
+    memset(w->cov, 0, sizeof w->cov);
+    std_errors(&w->p, w->t, 1, sd, w->cov);
+    mat3f_t wt;
+    vec3f_t h;
+    unpack(&w->p, w->t, &wt, &h);
+    w->ss = 0.0f;
+    w->count = 0;
+    w->attitude = 0;
+    w->phase = mat3f_inverse(&wt, &w->winv, 1e-6f) ? CAL_DECK_PHASE_PREDICT : CAL_DECK_PHASE_PREDICTED;
+    w->sigma_deg = NAN;
+}
+
+/* One test attitude of heading_sigma_deg: set = index / 12 (level, roll, pitch by the
+ * tilt), heading (index % 12)·30°. */
+static void predict_attitude(struct cal_plane_deck_work *w, int index)
+{
+    const struct cal_plane_deck_problem *p = &w->p;
+    const float *t = w->t;
+    vec3f_t h = vec3f(p->s * t[T_HX], p->s * t[T_HY], p->s * t[T_HZ]);
+    const int set = index / 12, k = index % 12;
+    float th = (set == 2) ? w->tilt_eval * RAD_PER_DEG : 0.0f;
+    float ph = (set == 1) ? w->tilt_eval * RAD_PER_DEG : 0.0f;
+    mat3f_t rnc = carrier_to_ned((float)k * 30.0f * RAD_PER_DEG, th, ph);
+    vec3f_t b = mat3f_tmul_vec(&rnc, vec3f(w->horiz_fit, 0.0f, w->vert_fit));
+    vec3f_t g = mat3f_tmul_vec(&rnc, vec3f(0.0f, 0.0f, 1.0f));
+    vec3f_t m = vec3f_add(mat3f_mul_vec(&w->winv, b), h);
+    float grad[NP];
+    const float h0 = heading_with(p, t, m, g);
+    for (int j = 0; j < NP; j++) {
+        float tp[NP];
+        memcpy(tp, t, sizeof tp);
+        tp[j] += FD_STEP;
+        grad[j] = angle_wrap_180(heading_with(p, tp, m, g) - h0) / FD_STEP;
+    }
+    float var = 0.0f;
+    for (int i = 0; i < NP; i++) {
+        for (int j = 0; j < NP; j++) {
+            var += grad[i] * w->cov[i][j] * grad[j];
+        }
+    }
+    w->ss += fmaxf(var, 0.0f);
+    w->count++;
+}
+
+int cal_plane_deck_predict(struct cal_plane_deck_work *w, int attitudes)
+{
+    if (w->phase != CAL_DECK_PHASE_PREDICT) {
+        return 0;
+    }
+    for (int i = 0; i < attitudes && w->attitude < CAL_DECK_PREDICT_ATTITUDES; i++) {
+        predict_attitude(w, w->attitude++);
+    }
+    if (w->attitude < CAL_DECK_PREDICT_ATTITUDES) {
+        return 1;
+    }
+    w->sigma_deg = sqrtf(w->ss / (float)w->count);
+    w->phase = CAL_DECK_PHASE_PREDICTED;
+    return 0;
+}
+
+enum cal_reason cal_plane_deck_end(struct cal_plane_deck_work *w)
+{
+    if (w->phase != CAL_DECK_PHASE_PREDICTED) {
+        return w->why;
+    }
+    struct cal_result *io = w->io;
+    struct cal_quality *q = &io->quality;
+    w->info->heading_sigma_deg = w->sigma_deg;
+    io->params = w->params;
+    io->soft_w = w->w;
+    io->hard_iron_ut = w->h;
+    q->field_ut = w->horiz;
+    q->dip_deg = atan2f(w->vert, w->horiz) * DEG_PER_RAD;
+    q->heading_error_deg = w->info->heading_sigma_deg;
+    q->reason = CAL_OK;
+    w->phase = CAL_DECK_PHASE_DONE;
+    return CAL_OK;
+}
+
+enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const struct cal_rotation_acc *dip,
+                                      const vec3f_t *mag_ut, const vec3f_t *acc_g, int n, int hz_prior_known,
+                                      float tilt_rms_deg, float tilt_max_deg, float max_residual_pct,
+                                      float max_gap_deg, struct cal_result *io, struct cal_deck_info *info)
+{
+    struct cal_plane_deck_work w;
+    enum cal_reason why = cal_plane_deck_begin(&w, mag, dip, mag_ut, acc_g, n, hz_prior_known, tilt_rms_deg,
+                                               tilt_max_deg, max_residual_pct, max_gap_deg, io, info);
+    if (why != CAL_OK) {
+        return why;
+    }
+    while (cal_plane_deck_iterate(&w)) {
+    }
+    why = cal_plane_deck_finish(&w);
+    if (why != CAL_OK) {
+        return why;
+    }
+    cal_plane_deck_predict_begin(&w);
+    while (cal_plane_deck_predict(&w, CAL_DECK_PREDICT_ATTITUDES)) {
+    }
+    return cal_plane_deck_end(&w);
 }
 
 void cal_deck_hz_est_init(struct cal_deck_hz_est *e)

@@ -112,4 +112,81 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
                                       float tilt_rms_deg, float tilt_max_deg, float max_residual_pct,
                                       float max_gap_deg, struct cal_result *io, struct cal_deck_info *info);
 
+/* The same fit as resumable stages of bounded work (the firmware's solve job steps them
+ * from its main loop; cal_plane_deck_refine() is this sequence run to completion, so the
+ * results are identical bit for bit):
+ *   why = cal_plane_deck_begin(&w, ...same arguments as cal_plane_deck_refine...);
+ *   if (why == CAL_OK) {
+ *       while (cal_plane_deck_iterate(&w)) {}           // one Gauss–Newton iteration (or
+ *                                                       // the hold decision) per call
+ *       why = cal_plane_deck_finish(&w);                // dip RMS, retained points, params
+ *       if (why == CAL_OK) {
+ *           cal_plane_deck_predict_begin(&w);           // covariance with the weak priors
+ *           while (cal_plane_deck_predict(&w, k)) {}    // k of the 36 test attitudes per call
+ *           why = cal_plane_deck_end(&w);               // io and info written
+ *       }
+ *   }
+ * A level turn (info->used = 0) passes through every stage with io unchanged. The work
+ * keeps pointers to every argument: they must stay in place and unchanged until the end. */
+struct cal_plane_deck_problem {
+    const struct ellipsoid_acc *mag;
+    const struct cal_rotation_acc *dip;
+    float field_ut;          /* F: fixes the scale */
+    float s;                 /* unit of h in θ (the ellipsoid scale) */
+    float wm, wd;            /* block weights: 1 / residual RMS (µT) */
+    float prior[CAL_DECK_PARAMS];
+    float prior_w[CAL_DECK_PARAMS];   /* 1/σ of the prior; 0: none */
+    float rot_w;             /* 1/σ of the prior W12 = W21 (no rotation about the vertical) */
+};
+
+enum cal_deck_phase {
+    CAL_DECK_PHASE_DONE = 0,        /* nothing more to do: why says how it ended */
+    CAL_DECK_PHASE_FIRST_RUN,       /* Gauss–Newton with the weak priors */
+    CAL_DECK_PHASE_HOLD,            /* data-only errors: which terms to hold */
+    CAL_DECK_PHASE_SECOND_RUN,      /* Gauss–Newton with the held terms */
+    CAL_DECK_PHASE_FINISH,          /* dip check, retained points, parameters */
+    CAL_DECK_PHASE_PREDICT_BEGIN,   /* covariance for the prediction */
+    CAL_DECK_PHASE_PREDICT,         /* test attitudes of the heading figure */
+    CAL_DECK_PHASE_PREDICTED,       /* io to be written */
+};
+
+/* Test attitudes of the reported figure: 12 headings at level, at +tilt roll, +tilt pitch. */
+#define CAL_DECK_PREDICT_ATTITUDES 36
+
+struct cal_plane_deck_work {
+    enum cal_deck_phase phase;
+    enum cal_reason why;
+    int it;                             /* iteration within the current run */
+    int attitude;                       /* next test attitude */
+    int count;
+    const vec3f_t *mag_ut, *acc_g;
+    int n;
+    float tilt_max_deg, max_residual_pct, max_gap_deg;
+    struct cal_result *io;
+    struct cal_deck_info *info;
+    struct cal_plane_deck_problem p;
+    float t[CAL_DECK_PARAMS];           /* θ */
+    float weak_w[CAL_DECK_PARAMS];      /* the weak priors' 1/σ (the prediction's) */
+    float horiz0;                       /* the 2-D start's horizontal field */
+    mat3f_t w, winv;
+    vec3f_t h;
+    struct onsite_params params;
+    float horiz, vert, horiz_fit, vert_fit, tilt_eval;
+    float ss, sigma_deg;
+    float cov[CAL_DECK_PARAMS][CAL_DECK_PARAMS];
+};
+
+enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct ellipsoid_acc *mag,
+                                     const struct cal_rotation_acc *dip, const vec3f_t *mag_ut,
+                                     const vec3f_t *acc_g, int n, int hz_prior_known, float tilt_rms_deg,
+                                     float tilt_max_deg, float max_residual_pct, float max_gap_deg,
+                                     struct cal_result *io, struct cal_deck_info *info);
+/* Returns 1 while more calls are needed. */
+int cal_plane_deck_iterate(struct cal_plane_deck_work *w);
+enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w);
+void cal_plane_deck_predict_begin(struct cal_plane_deck_work *w);
+/* Up to `attitudes` test attitudes; returns 1 while more are left. */
+int cal_plane_deck_predict(struct cal_plane_deck_work *w, int attitudes);
+enum cal_reason cal_plane_deck_end(struct cal_plane_deck_work *w);
+
 #endif /* CALIB_CAL_PLANE_DECK_H */
