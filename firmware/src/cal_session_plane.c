@@ -107,10 +107,11 @@ static enum cal_reason circle_solve(struct cal_session *s)
     }
     enum cal_reason why = cal_plane_circle_solve(&s->plane_acc, p->mag_ut, p->acc_g, p->n, &opt, &s->result);
     if (why == CAL_OK && deck) {
-        why = cal_plane_deck_refine(&s->acc, &s->rot_acc, p->mag_ut, p->acc_g, p->n, opt.expected_field_ut > 0.0f,
-                                    tilt_rms_deg, t->tilt_max_deg, max_residual_pct, CAL_DECK_MAX_GAP_DEG,
-                                    &s->result, &s->deck);
-        s->result.quality.rotation_observed = s->deck.rotation_fitted;
+        /* The rolling-deck fit's stages follow (session_plane_deck_*). */
+        why = cal_plane_deck_begin(&s->job.deck, &s->acc, &s->rot_acc, p->mag_ut, p->acc_g, p->n,
+                                   opt.expected_field_ut > 0.0f, tilt_rms_deg, t->tilt_max_deg, max_residual_pct,
+                                   CAL_DECK_MAX_GAP_DEG, &s->result, &s->deck);
+        s->job.plane_deck = 1;
     }
     return why;
 }
@@ -161,11 +162,12 @@ static enum cal_reason deviation_solve(struct cal_session *s)
     return why;
 }
 
-enum cal_reason session_plane_solve(struct cal_session *s, const struct compass_model *model)
+int session_plane_begin(struct cal_session *s)
 {
     const struct cal_point_buffer *p = &s->points.carrier;
     enum cal_reason why;
     s->deviation.valid = 0;
+    s->job.plane_deck = 0;
     if (s->mode == ONSITE_PLANE_CIRCLE) {
         why = circle_solve(s);
     } else if (s->ref_count > 0) {
@@ -175,6 +177,41 @@ enum cal_reason session_plane_solve(struct cal_session *s, const struct compass_
         struct cal_plane_options opt;
         plane_options(s, &opt);
         why = cal_plane_points_solve(p->mag_ut, p->acc_g, p->n, &opt, &s->result);
+    }
+    s->job.plane_why = why;
+    return s->job.plane_deck;
+}
+
+int session_plane_deck_iterate(struct cal_session *s)
+{
+    return cal_plane_deck_iterate(&s->job.deck);
+}
+
+int session_plane_deck_finish(struct cal_session *s)
+{
+    s->job.plane_why = cal_plane_deck_finish(&s->job.deck);
+    return s->job.plane_why == CAL_OK;
+}
+
+void session_plane_deck_predict_begin(struct cal_session *s)
+{
+    cal_plane_deck_predict_begin(&s->job.deck);
+}
+
+int session_plane_deck_predict(struct cal_session *s, int attitudes)
+{
+    return cal_plane_deck_predict(&s->job.deck, attitudes);
+}
+
+enum cal_reason session_plane_finish(struct cal_session *s, const struct compass_model *model)
+{
+    const struct cal_point_buffer *p = &s->points.carrier;
+    enum cal_reason why = s->job.plane_why;
+    if (s->job.plane_deck) {
+        if (why == CAL_OK) {
+            why = cal_plane_deck_end(&s->job.deck);
+        }
+        s->result.quality.rotation_observed = s->deck.rotation_fitted;
     }
     s->result.quality.level_only = 1;
     if (why == CAL_OK && !s->deviation.valid) {
@@ -192,6 +229,20 @@ enum cal_reason session_plane_solve(struct cal_session *s, const struct compass_
         }
     }
     return why;
+}
+
+enum cal_reason session_plane_solve(struct cal_session *s, const struct compass_model *model)
+{
+    if (session_plane_begin(s)) {
+        while (session_plane_deck_iterate(s)) {
+        }
+        if (session_plane_deck_finish(s)) {
+            session_plane_deck_predict_begin(s);
+            while (session_plane_deck_predict(s, CAL_DECK_PREDICT_ATTITUDES)) {
+            }
+        }
+    }
+    return session_plane_finish(s, model);
 }
 
 void session_plane_fill_pending(struct cal_session *s)

@@ -17,7 +17,12 @@ enum stage {
     STAGE_PREDICT_BEGIN,    /* parameter covariance */
     STAGE_PREDICT,          /* CAL_SOLVE_PREDICT_ATTITUDES_PER_STEP test attitudes per step */
     STAGE_SPACE_FINISH,     /* prediction checks, eq. 8 parameters */
-    STAGE_PLANE,            /* the plane modes' fits */
+    STAGE_PLANE,            /* the plane modes' fits (PLANE_CIRCLE: the 2-D start) */
+    STAGE_PLANE_DECK,       /* rolling deck: one Gauss–Newton iteration (or the hold decision) */
+    STAGE_PLANE_DECK_FINISH,          /* rolling deck: dip check, retained points, params */
+    STAGE_PLANE_DECK_PREDICT_BEGIN,   /* rolling deck: covariance of the heading figure */
+    STAGE_PLANE_DECK_PREDICT,         /* CAL_SOLVE_DECK_ATTITUDES_PER_STEP test attitudes */
+    STAGE_PLANE_FINISH,     /* the plane prediction, the sensor frame */
     STAGE_PENDING,          /* the record SAVE would store */
     STAGE_REFERENCE,        /* its disturbance reference, a few retained points per step */
     STAGE_DONE,
@@ -90,7 +95,19 @@ static int step(struct cal_session *s, const struct compass_model *model)
     case STAGE_SPACE_FINISH:
         return solved(s, cal_space_moments_stage_finish(w));
     case STAGE_PLANE:
-        return solved(s, session_plane_solve(s, model));
+        return session_plane_begin(s) ? STAGE_PLANE_DECK : STAGE_PLANE_FINISH;
+    case STAGE_PLANE_DECK:
+        return session_plane_deck_iterate(s) ? STAGE_PLANE_DECK : STAGE_PLANE_DECK_FINISH;
+    case STAGE_PLANE_DECK_FINISH:
+        return session_plane_deck_finish(s) ? STAGE_PLANE_DECK_PREDICT_BEGIN : STAGE_PLANE_FINISH;
+    case STAGE_PLANE_DECK_PREDICT_BEGIN:
+        session_plane_deck_predict_begin(s);
+        return STAGE_PLANE_DECK_PREDICT;
+    case STAGE_PLANE_DECK_PREDICT:
+        return session_plane_deck_predict(s, CAL_SOLVE_DECK_ATTITUDES_PER_STEP) ? STAGE_PLANE_DECK_PREDICT
+                                                                                : STAGE_PLANE_FINISH;
+    case STAGE_PLANE_FINISH:
+        return solved(s, session_plane_finish(s, model));
     case STAGE_PENDING:
         cal_session_fill_pending_record(s);
         j->index = 0;

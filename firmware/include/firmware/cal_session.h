@@ -110,7 +110,13 @@ struct cal_solve_job {
     int ref_n;
     float field_sum, dip_sum;
     struct cal_space_options opt;
-    struct cal_space_moments_work space;
+    enum cal_reason plane_why;   /* plane modes: the reason so far */
+    int plane_deck;              /* plane circle: the rolling-deck stages run */
+    /* One mode's work at a time (space modes, or the plane circle's rolling-deck fit). */
+    union {
+        struct cal_space_moments_work space;
+        struct cal_plane_deck_work deck;
+    };
 };
 
 struct cal_session {

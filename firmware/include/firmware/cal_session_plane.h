@@ -13,8 +13,25 @@
 /* One plane-circle sample. Returns 1 when the full turn is complete (auto END). */
 int session_plane_circle_sample(struct cal_session *s, const struct compass_reading *r,
                                 const struct compass_model *model);
-/* Solve a plane session into s->result (parameters in the sensor frame). */
+/* Solve a plane session into s->result (parameters in the sensor frame): all at once, or
+ * in the solve job's stages (cal_solve_job.c), which are this sequence:
+ *   if (session_plane_begin(s)) {                     // the 2-D fit (and the deck fit's start)
+ *       while (session_plane_deck_iterate(s)) {}      // one Gauss–Newton iteration per call
+ *       if (session_plane_deck_finish(s)) {           // dip check, retained points, params
+ *           session_plane_deck_predict_begin(s);      // covariance
+ *           while (session_plane_deck_predict(s, k)) {}   // k test attitudes per call
+ *       }
+ *   }
+ *   why = session_plane_finish(s, model);             // the plane prediction, sensor frame
+ * session_plane_begin returns 1 when the rolling-deck stages follow (reason so far in
+ * s->job.plane_why; the deck work in s->job.deck). */
 enum cal_reason session_plane_solve(struct cal_session *s, const struct compass_model *model);
+int session_plane_begin(struct cal_session *s);
+int session_plane_deck_iterate(struct cal_session *s);
+int session_plane_deck_finish(struct cal_session *s);
+void session_plane_deck_predict_begin(struct cal_session *s);
+int session_plane_deck_predict(struct cal_session *s, int attitudes);
+enum cal_reason session_plane_finish(struct cal_session *s, const struct compass_model *model);
 /* Plane-specific parts of the pending record (deviation coefficients, level-only). */
 void session_plane_fill_pending(struct cal_session *s);
 

@@ -22,6 +22,8 @@
 /* Prediction test attitudes per step, and disturbance-reference points per step. */
 #define CAL_SOLVE_PREDICT_ATTITUDES_PER_STEP 6
 #define CAL_SOLVE_REFERENCE_POINTS_PER_STEP 16
+/* Rolling-deck prediction test attitudes per step (of CAL_DECK_PREDICT_ATTITUDES). */
+#define CAL_SOLVE_DECK_ATTITUDES_PER_STEP 6
 
 void cal_solve_job_start(struct cal_session *s);
 /* One step. Returns CAL_EVENT_SOLVED when the job finished with this step (s->state is
