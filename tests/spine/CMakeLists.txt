@@ -35,6 +35,8 @@ target_link_libraries(test_sample_screen PRIVATE compass_test_support)
 compass_firmware_test(test_time_div test_time_div.c)
 compass_firmware_test(test_cal_solve_job test_cal_solve_job.c)
 target_link_libraries(test_cal_solve_job PRIVATE compass_test_support)
+compass_firmware_test(test_cal_solve_job_deck test_cal_solve_job_deck.c)
+target_link_libraries(test_cal_solve_job_deck PRIVATE compass_test_support)
 # Issue 10 part 5: the on-site accelerometer offset (estimate, correction stage, record v2).
 compass_firmware_test(test_onsite_acc_offset test_onsite_acc_offset.c)
 target_link_libraries(test_onsite_acc_offset PRIVATE compass_test_support)
