@@ -46,8 +46,9 @@ enum cal_event __wrap_cal_solve_job_step(struct cal_session *s, const struct com
 #include "firmware/factory_solve_job.h"
 enum factory_event __real_factory_solve_job_step(struct factory_session *s);
 enum factory_event __wrap_factory_solve_job_step(struct factory_session *s);
-/* Stages: the on-site job's 0..15, the factory job's 16..31. */
-#define BENCH_STAGES 32
+/* Stages: the on-site job's 0..23, the factory job's 24..39. */
+#define BENCH_FACTORY_STAGE0 24
+#define BENCH_STAGES 40
 static uint64_t s_step_ticks_max[BENCH_STAGES], s_step_ticks_sum[BENCH_STAGES];
 static uint32_t s_step_n[BENCH_STAGES];
 static uint64_t s_poll_step_ticks;
@@ -141,7 +142,7 @@ enum cal_event __wrap_cal_solve_job_step(struct cal_session *s, const struct com
     enum cal_event ev = __real_cal_solve_job_step(s, model);
     uint32_t ticks = ticks_since(t0);
     if (s->state == CAL_SESSION_SOLVING || ev == CAL_EVENT_SOLVED) {
-        int k = (stage >= 0 && stage < BENCH_STAGES) ? stage : BENCH_STAGES - 1;
+        int k = (stage >= 0 && stage < BENCH_FACTORY_STAGE0) ? stage : BENCH_FACTORY_STAGE0 - 1;
         s_step_n[k]++;
         s_step_ticks_sum[k] += ticks;
         s_step_ticks_max[k] = ticks > s_step_ticks_max[k] ? ticks : s_step_ticks_max[k];
@@ -152,12 +153,12 @@ enum cal_event __wrap_cal_solve_job_step(struct cal_session *s, const struct com
 
 enum factory_event __wrap_factory_solve_job_step(struct factory_session *s)
 {
-    int stage = 16 + s->job_stage;
+    int stage = BENCH_FACTORY_STAGE0 + s->job_stage;
     uint32_t t0 = systick_now();
     enum factory_event ev = __real_factory_solve_job_step(s);
     uint32_t ticks = ticks_since(t0);
     if (s->state == FACTORY_SESSION_SOLVING || ev == FACTORY_EVENT_SOLVED) {
-        int k = (stage >= 16 && stage < BENCH_STAGES) ? stage : BENCH_STAGES - 1;
+        int k = (stage >= BENCH_FACTORY_STAGE0 && stage < BENCH_STAGES) ? stage : BENCH_STAGES - 1;
         s_step_n[k]++;
         s_step_ticks_sum[k] += ticks;
         s_step_ticks_max[k] = ticks > s_step_ticks_max[k] ? ticks : s_step_ticks_max[k];
