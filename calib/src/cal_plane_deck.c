@@ -150,10 +150,16 @@ static void fold_block(const struct cal_plane_deck_problem *p, const float *t, i
 
 /* Fold the weighted data rows (and, with priors, the prior rows) at θ into a packed
  * NCOL-column triangle: columns 0..NP-1 the Jacobian, column NP the residual. */
-static void build(const struct cal_plane_deck_problem *p, const float *t, int with_priors, float *tri)
+static void build_mag(const struct cal_plane_deck_problem *p, const float *t, float *tri)
 {
-    memset(tri, 0, sizeof(float) * (NCOL * (NCOL + 1) / 2));
+    memset(tri, 0, sizeof(float) * CAL_DECK_TRI);
     fold_block(p, t, 0, tri);
+}
+
+/* The rest of build(): the dip rows, then the priors. (Two halves so that a solve-job step
+ * holds one.) */
+static void build_rest(const struct cal_plane_deck_problem *p, const float *t, int with_priors, float *tri)
+{
     fold_block(p, t, 1, tri);
     float row[NCOL];
     if (!with_priors) {
@@ -198,12 +204,11 @@ static int tri_inverse(const float *tri, float inv[NP][NP])
     return 0;
 }
 
-/* Standard errors (from the triangle built at θ) into sd[]; INFINITY where singular. */
-static void std_errors(const struct cal_plane_deck_problem *p, const float *t, int with_priors, float *sd, float cov[NP][NP])
+/* Standard errors from the triangle built at θ into sd[]; INFINITY where singular (cov
+ * then untouched). */
+static void std_errors_from(const float *tri, float *sd, float cov[NP][NP])
 {
-    float tri[NCOL * (NCOL + 1) / 2];
     float inv[NP][NP];
-    build(p, t, with_priors, tri);
     if (tri_inverse(tri, inv) != 0) {
         for (int k = 0; k < NP; k++) {
             sd[k] = INFINITY;
@@ -216,14 +221,12 @@ static void std_errors(const struct cal_plane_deck_problem *p, const float *t, i
             s += inv[i][k] * inv[i][k];
         }
         sd[i] = sqrtf(s);
-        if (cov) {
-            for (int j = 0; j < NP; j++) {
-                float c = 0.0f;
-                for (int k = 0; k < NP; k++) {
-                    c += inv[i][k] * inv[j][k];
-                }
-                cov[i][j] = c;
+        for (int j = 0; j < NP; j++) {
+            float c = 0.0f;
+            for (int k = 0; k < NP; k++) {
+                c += inv[i][k] * inv[j][k];
             }
+            cov[i][j] = c;
         }
     }
 }
@@ -247,13 +250,12 @@ static float heading_with(const struct cal_plane_deck_problem *p, const float *t
     return att.heading_deg;
 }
 
-/* Data-only standard errors of θ (sd) and of the rotation about the vertical,
- * (W12 − W21)/2, in deg (its heading effect is itself). noinline: the covariance's frame
- * is not on the stack with the solve's. */
-__attribute__((noinline)) static float data_only_errors(const struct cal_plane_deck_problem *p, const float *t, float *sd)
+/* Data-only standard errors of θ (sd, from the triangle without priors) and of the
+ * rotation about the vertical, (W12 − W21)/2, in deg (its heading effect is itself). cov:
+ * scratch. */
+static float data_only_errors(const float *tri, float *sd, float cov[NP][NP])
 {
-    float cov[NP][NP];
-    std_errors(p, t, 0, sd, cov);
+    std_errors_from(tri, sd, cov);
     float rot_var = 0.25f * (cov[T_W12][T_W12] + cov[T_W21][T_W21] - 2.0f * cov[T_W12][T_W21]);
     return sqrtf(fmaxf(rot_var, 0.0f)) * DEG_PER_RAD;
 }
@@ -323,6 +325,46 @@ static enum cal_reason work_fail(struct cal_plane_deck_work *w, enum cal_reason 
     return w->why;
 }
 
+/* The start: the 2-D solution; F from its horizontal field and the mean vertical; the
+ * priors. Returns 0 on failure (work ended). */
+static int start(struct cal_plane_deck_work *w)
+{
+    struct cal_result *io = w->io;
+    const vec3f_t *mag_ut = w->mag_ut, *acc_g = w->acc_g;
+    const float horiz0 = io->quality.field_ut;
+    float vz = 0.0f;
+    for (int i = 0; i < w->n; i++) {
+        struct attitude att;
+        attitude_compute(acc_g[i], vec3f_sub(mag_ut[i], io->hard_iron_ut), &att);
+        vz += att.level_mag.z;
+    }
+    vz /= (float)w->n;
+    w->horiz0 = horiz0;
+    struct cal_plane_deck_problem *p = &w->p;
+    p->field_ut = sqrtf(horiz0 * horiz0 + vz * vz);
+    p->s = p->mag->scale_ut;
+    if (!(p->field_ut > 1.0f) || !isfinite(p->field_ut)) {
+        (void)work_fail(w, CAL_FAIL_NUMERICAL);
+        return 0;
+    }
+    const mat3f_t *w0 = &io->soft_w;
+    const float w12 = 0.5f * (w0->m[0][1] + w0->m[1][0]);
+    const float t0[NP] = {w0->m[0][0], w12, w12, w0->m[1][1], 0.0f, 0.0f, 0.0f, 0.0f, 1.0f,
+                          io->hard_iron_ut.x / p->s, io->hard_iron_ut.y / p->s, io->hard_iron_ut.z / p->s};
+    memcpy(w->t, t0, sizeof w->t);
+    for (int k = T_W13; k <= T_W33; k++) {
+        p->prior[k] = (k == T_W33) ? 1.0f : 0.0f;
+        p->prior_w[k] = 1.0f / PRIOR_SIGMA_W;
+    }
+    p->prior[T_HZ] = w->t[T_HZ];
+    p->prior_w[T_HZ] = 1.0f / PRIOR_SIGMA_HZ;
+    p->rot_w = 1.0f / PRIOR_SIGMA_ROT;
+    memcpy(w->weak_w, p->prior_w, sizeof w->weak_w);
+    w->it = 0;
+    w->half = 0;
+    return 1;
+}
+
 enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct ellipsoid_acc *mag,
                                      const struct cal_rotation_acc *dip, const vec3f_t *mag_ut,
                                      const vec3f_t *acc_g, int n, int hz_prior_known, float tilt_rms_deg,
@@ -338,6 +380,8 @@ enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct
     w->max_gap_deg = max_gap_deg;
     w->io = io;
     w->info = info;
+    w->p.mag = mag;
+    w->p.dip = dip;
     w->phase = CAL_DECK_PHASE_DONE;
     w->why = CAL_OK;
     memset(info, 0, sizeof *info);
@@ -356,53 +400,27 @@ enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct
         return CAL_OK;
     }
     info->used = 1;
-    /* Start: the 2-D solution; F from its horizontal field and the mean vertical. */
-    const float horiz0 = io->quality.field_ut;
-    float vz = 0.0f;
-    for (int i = 0; i < n; i++) {
-        struct attitude att;
-        attitude_compute(acc_g[i], vec3f_sub(mag_ut[i], io->hard_iron_ut), &att);
-        vz += att.level_mag.z;
-    }
-    vz /= (float)n;
-    w->horiz0 = horiz0;
-    struct cal_plane_deck_problem *p = &w->p;
-    p->mag = mag;
-    p->dip = dip;
-    p->field_ut = sqrtf(horiz0 * horiz0 + vz * vz);
-    p->s = mag->scale_ut;
-    if (!(p->field_ut > 1.0f) || !isfinite(p->field_ut)) {
-        return work_fail(w, CAL_FAIL_NUMERICAL);
-    }
-    const mat3f_t *w0 = &io->soft_w;
-    const float w12 = 0.5f * (w0->m[0][1] + w0->m[1][0]);
-    const float t0[NP] = {w0->m[0][0], w12, w12, w0->m[1][1], 0.0f, 0.0f, 0.0f, 0.0f, 1.0f,
-                          io->hard_iron_ut.x / p->s, io->hard_iron_ut.y / p->s, io->hard_iron_ut.z / p->s};
-    memcpy(w->t, t0, sizeof w->t);
-    for (int k = T_W13; k <= T_W33; k++) {
-        p->prior[k] = (k == T_W33) ? 1.0f : 0.0f;
-        p->prior_w[k] = 1.0f / PRIOR_SIGMA_W;
-    }
-    p->prior[T_HZ] = w->t[T_HZ];
-    p->prior_w[T_HZ] = 1.0f / PRIOR_SIGMA_HZ;
-    p->rot_w = 1.0f / PRIOR_SIGMA_ROT;
-    memcpy(w->weak_w, p->prior_w, sizeof w->weak_w);
-    w->phase = CAL_DECK_PHASE_FIRST_RUN;
-    w->it = 0;
+    w->phase = CAL_DECK_PHASE_START;
     return CAL_OK;
 }
 
-/* One Gauss–Newton iteration with the current priors (the loop body of the one-go run).
- * Returns 1 when the run goes on, 0 when it converged or ran its GN_ITER, -1 on a
+
+/* One Gauss–Newton iteration with the current priors (the loop body of the one-go run),
+ * in two halves: the weights and the magnitude rows, then the dip and prior rows and the
+ * step. The second returns 1 when the run goes on, 0 when it converged, -1 on a
  * non-finite step. */
-static int gauss_newton_iteration(struct cal_plane_deck_problem *p, float *t)
+static void gauss_newton_first_half(struct cal_plane_deck_problem *p, const float *t, float *tri)
 {
-    float tri[NCOL * (NCOL + 1) / 2];
     float rm, rd;
     block_rms(p, t, &rm, &rd);
     p->wm = 1.0f / fmaxf(rm, SIGMA_FLOOR_UT);
     p->wd = 1.0f / fmaxf(rd, SIGMA_FLOOR_UT);
-    build(p, t, 1, tri);
+    build_mag(p, t, tri);
+}
+
+static int gauss_newton_second_half(struct cal_plane_deck_problem *p, float *t, float *tri)
+{
+    build_rest(p, t, 1, tri);
     float delta[NP] = {0};
     float big = 0.0f;
     for (int i = NP - 1; i >= 0; i--) {
@@ -432,7 +450,8 @@ static int hold_decision(struct cal_plane_deck_work *w)
     struct cal_deck_info *info = w->info;
     const float horiz0 = w->horiz0;
     float sd[NP];
-    float rot_sd_deg = data_only_errors(p, t, sd);
+    build_rest(p, t, 0, w->tri);
+    float rot_sd_deg = data_only_errors(w->tri, sd, w->cov);
     int hold = 0;
     if (isfinite(rot_sd_deg) && rot_sd_deg <= CAL_DECK_TERM_MAX_DEG && isfinite(sd[T_W12])) {
         info->rotation_fitted = 1;
@@ -472,9 +491,18 @@ static int hold_decision(struct cal_plane_deck_work *w)
 int cal_plane_deck_iterate(struct cal_plane_deck_work *w)
 {
     switch (w->phase) {
+    case CAL_DECK_PHASE_START:
+        w->phase = start(w) ? CAL_DECK_PHASE_FIRST_RUN : CAL_DECK_PHASE_DONE;
+        return w->phase != CAL_DECK_PHASE_DONE;
     case CAL_DECK_PHASE_FIRST_RUN:
     case CAL_DECK_PHASE_SECOND_RUN: {
-        int more = gauss_newton_iteration(&w->p, w->t);
+        if (!w->half) {
+            gauss_newton_first_half(&w->p, w->t, w->tri);
+            w->half = 1;
+            return 1;
+        }
+        w->half = 0;
+        int more = gauss_newton_second_half(&w->p, w->t, w->tri);
         if (more < 0) {
             (void)work_fail(w, CAL_FAIL_NUMERICAL);
             return 0;
@@ -488,6 +516,12 @@ int cal_plane_deck_iterate(struct cal_plane_deck_work *w)
         return w->phase != CAL_DECK_PHASE_FINISH;
     }
     case CAL_DECK_PHASE_HOLD:
+        if (!w->half) {
+            build_mag(&w->p, w->t, w->tri);
+            w->half = 1;
+            return 1;
+        }
+        w->half = 0;
         w->phase = hold_decision(w) ? CAL_DECK_PHASE_SECOND_RUN : CAL_DECK_PHASE_FINISH;
         return w->phase != CAL_DECK_PHASE_FINISH;
     default:
@@ -540,15 +574,22 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
     return CAL_OK;
 }
 
-void cal_plane_deck_predict_begin(struct cal_plane_deck_work *w)
+int cal_plane_deck_predict_begin(struct cal_plane_deck_work *w)
 {
     if (w->phase != CAL_DECK_PHASE_PREDICT_BEGIN) {
-        return;
+        return 0;
     }
+    if (!w->half) {
+        build_mag(&w->p, w->t, w->tri);
+        w->half = 1;
+        return 1;
+    }
+    w->half = 0;
     float sd[NP];
+    build_rest(&w->p, w->t, 1, w->tri);
     /* Zeroed: a singular triangle leaves cov unwritten (sd then infinite). */
     memset(w->cov, 0, sizeof w->cov);
-    std_errors(&w->p, w->t, 1, sd, w->cov);
+    std_errors_from(w->tri, sd, w->cov);
     mat3f_t wt;
     vec3f_t h;
     unpack(&w->p, w->t, &wt, &h);
@@ -557,6 +598,7 @@ void cal_plane_deck_predict_begin(struct cal_plane_deck_work *w)
     w->attitude = 0;
     w->phase = mat3f_inverse(&wt, &w->winv, 1e-6f) ? CAL_DECK_PHASE_PREDICT : CAL_DECK_PHASE_PREDICTED;
     w->sigma_deg = NAN;
+    return 0;
 }
 
 /* One test attitude of heading_sigma_deg: set = index / 12 (level, roll, pitch by the
@@ -643,7 +685,8 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
     if (why != CAL_OK) {
         return why;
     }
-    cal_plane_deck_predict_begin(&w);
+    while (cal_plane_deck_predict_begin(&w)) {
+    }
     while (cal_plane_deck_predict(&w, CAL_DECK_PREDICT_ATTITUDES)) {
     }
     return cal_plane_deck_end(&w);

@@ -193,9 +193,9 @@ int session_plane_deck_finish(struct cal_session *s)
     return s->job.plane_why == CAL_OK;
 }
 
-void session_plane_deck_predict_begin(struct cal_session *s)
+int session_plane_deck_predict_begin(struct cal_session *s)
 {
-    cal_plane_deck_predict_begin(&s->job.deck);
+    return cal_plane_deck_predict_begin(&s->job.deck);
 }
 
 int session_plane_deck_predict(struct cal_session *s, int attitudes)
@@ -237,7 +237,8 @@ enum cal_reason session_plane_solve(struct cal_session *s, const struct compass_
         while (session_plane_deck_iterate(s)) {
         }
         if (session_plane_deck_finish(s)) {
-            session_plane_deck_predict_begin(s);
+            while (session_plane_deck_predict_begin(s)) {
+            }
             while (session_plane_deck_predict(s, CAL_DECK_PREDICT_ATTITUDES)) {
             }
         }

@@ -18,9 +18,10 @@ enum stage {
     STAGE_PREDICT,          /* CAL_SOLVE_PREDICT_ATTITUDES_PER_STEP test attitudes per step */
     STAGE_SPACE_FINISH,     /* prediction checks, eq. 8 parameters */
     STAGE_PLANE,            /* the plane modes' fits (PLANE_CIRCLE: the 2-D start) */
-    STAGE_PLANE_DECK,       /* rolling deck: one Gauss–Newton iteration (or the hold decision) */
+    STAGE_PLANE_DECK,       /* rolling deck: the start, then half a Gauss–Newton iteration (or of
+                               the hold decision) per step */
     STAGE_PLANE_DECK_FINISH,          /* rolling deck: dip check, retained points, params */
-    STAGE_PLANE_DECK_PREDICT_BEGIN,   /* rolling deck: covariance of the heading figure */
+    STAGE_PLANE_DECK_PREDICT_BEGIN,   /* rolling deck: covariance of the heading figure (2 steps) */
     STAGE_PLANE_DECK_PREDICT,         /* CAL_SOLVE_DECK_ATTITUDES_PER_STEP test attitudes */
     STAGE_PLANE_FINISH,     /* the plane prediction, the sensor frame */
     STAGE_PENDING,          /* the record SAVE would store */
@@ -101,8 +102,7 @@ static int step(struct cal_session *s, const struct compass_model *model)
     case STAGE_PLANE_DECK_FINISH:
         return session_plane_deck_finish(s) ? STAGE_PLANE_DECK_PREDICT_BEGIN : STAGE_PLANE_FINISH;
     case STAGE_PLANE_DECK_PREDICT_BEGIN:
-        session_plane_deck_predict_begin(s);
-        return STAGE_PLANE_DECK_PREDICT;
+        return session_plane_deck_predict_begin(s) ? STAGE_PLANE_DECK_PREDICT_BEGIN : STAGE_PLANE_DECK_PREDICT;
     case STAGE_PLANE_DECK_PREDICT:
         return session_plane_deck_predict(s, CAL_SOLVE_DECK_ATTITUDES_PER_STEP) ? STAGE_PLANE_DECK_PREDICT
                                                                                 : STAGE_PLANE_FINISH;

@@ -117,11 +117,12 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
  * results are identical bit for bit):
  *   why = cal_plane_deck_begin(&w, ...same arguments as cal_plane_deck_refine...);
  *   if (why == CAL_OK) {
- *       while (cal_plane_deck_iterate(&w)) {}           // one Gauss–Newton iteration (or
- *                                                       // the hold decision) per call
+ *       while (cal_plane_deck_iterate(&w)) {}           // the start, then half a Gauss–Newton
+ *                                                       // iteration (or of the hold
+ *                                                       // decision) per call
  *       why = cal_plane_deck_finish(&w);                // dip RMS, retained points, params
  *       if (why == CAL_OK) {
- *           cal_plane_deck_predict_begin(&w);           // covariance with the weak priors
+ *           while (cal_plane_deck_predict_begin(&w)) {} // covariance with the weak priors
  *           while (cal_plane_deck_predict(&w, k)) {}    // k of the 36 test attitudes per call
  *           why = cal_plane_deck_end(&w);               // io and info written
  *       }
@@ -141,6 +142,7 @@ struct cal_plane_deck_problem {
 
 enum cal_deck_phase {
     CAL_DECK_PHASE_DONE = 0,        /* nothing more to do: why says how it ended */
+    CAL_DECK_PHASE_START,           /* the 2-D start's vertical field, the priors */
     CAL_DECK_PHASE_FIRST_RUN,       /* Gauss–Newton with the weak priors */
     CAL_DECK_PHASE_HOLD,            /* data-only errors: which terms to hold */
     CAL_DECK_PHASE_SECOND_RUN,      /* Gauss–Newton with the held terms */
@@ -152,11 +154,14 @@ enum cal_deck_phase {
 
 /* Test attitudes of the reported figure: 12 headings at level, at +tilt roll, +tilt pitch. */
 #define CAL_DECK_PREDICT_ATTITUDES 36
+/* The packed triangle of the Givens QR: 12 parameters and the residual column. */
+#define CAL_DECK_TRI ((CAL_DECK_PARAMS + 1) * (CAL_DECK_PARAMS + 2) / 2)
 
 struct cal_plane_deck_work {
     enum cal_deck_phase phase;
     enum cal_reason why;
     int it;                             /* iteration within the current run */
+    int half;                           /* 1: the triangle's magnitude rows are in */
     int attitude;                       /* next test attitude */
     int count;
     const vec3f_t *mag_ut, *acc_g;
@@ -173,6 +178,7 @@ struct cal_plane_deck_work {
     struct onsite_params params;
     float horiz, vert, horiz_fit, vert_fit, tilt_eval;
     float ss, sigma_deg;
+    float tri[CAL_DECK_TRI];            /* the triangle being built */
     float cov[CAL_DECK_PARAMS][CAL_DECK_PARAMS];
 };
 
@@ -184,7 +190,8 @@ enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct
 /* Returns 1 while more calls are needed. */
 int cal_plane_deck_iterate(struct cal_plane_deck_work *w);
 enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w);
-void cal_plane_deck_predict_begin(struct cal_plane_deck_work *w);
+/* Returns 1 while more calls are needed (two). */
+int cal_plane_deck_predict_begin(struct cal_plane_deck_work *w);
 /* Up to `attitudes` test attitudes; returns 1 while more are left. */
 int cal_plane_deck_predict(struct cal_plane_deck_work *w, int attitudes);
 enum cal_reason cal_plane_deck_end(struct cal_plane_deck_work *w);

@@ -16,9 +16,9 @@ int session_plane_circle_sample(struct cal_session *s, const struct compass_read
 /* Solve a plane session into s->result (parameters in the sensor frame): all at once, or
  * in the solve job's stages (cal_solve_job.c), which are this sequence:
  *   if (session_plane_begin(s)) {                     // the 2-D fit (and the deck fit's start)
- *       while (session_plane_deck_iterate(s)) {}      // one Gauss–Newton iteration per call
+ *       while (session_plane_deck_iterate(s)) {}      // half a Gauss–Newton iteration per call
  *       if (session_plane_deck_finish(s)) {           // dip check, retained points, params
- *           session_plane_deck_predict_begin(s);      // covariance
+ *           while (session_plane_deck_predict_begin(s)) {}   // covariance (two calls)
  *           while (session_plane_deck_predict(s, k)) {}   // k test attitudes per call
  *       }
  *   }
@@ -29,7 +29,7 @@ enum cal_reason session_plane_solve(struct cal_session *s, const struct compass_
 int session_plane_begin(struct cal_session *s);
 int session_plane_deck_iterate(struct cal_session *s);
 int session_plane_deck_finish(struct cal_session *s);
-void session_plane_deck_predict_begin(struct cal_session *s);
+int session_plane_deck_predict_begin(struct cal_session *s);
 int session_plane_deck_predict(struct cal_session *s, int attitudes);
 enum cal_reason session_plane_finish(struct cal_session *s, const struct compass_model *model);
 /* Plane-specific parts of the pending record (deviation coefficients, level-only). */
