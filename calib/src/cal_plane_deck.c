@@ -204,15 +204,24 @@ static int tri_inverse(const float *tri, float inv[NP][NP])
     return 0;
 }
 
-/* Standard errors from the triangle built at θ into sd[]; INFINITY where singular (cov
- * then untouched). */
-static void std_errors_from(const float *tri, float *sd, float cov[NP][NP])
+/* The covariance is kept as its upper triangle (packed, NP columns): c(i, j) and c(j, i)
+ * are the same sum of the same products, so either is the other bit for bit. */
+static float cov_at(const float *cov, int i, int j)
+{
+    return (i <= j) ? cov[linalg_tri_index(NP, i, j)] : cov[linalg_tri_index(NP, j, i)];
+}
+
+/* Standard errors from the triangle built at θ into sd[], the covariance into cov (packed
+ * upper triangle). cov may share the triangle's memory: the triangle is read (inverted)
+ * first. Singular: sd INFINITY, cov 0. */
+static void std_errors_from(const float *tri, float *sd, float *cov)
 {
     float inv[NP][NP];
     if (tri_inverse(tri, inv) != 0) {
         for (int k = 0; k < NP; k++) {
             sd[k] = INFINITY;
         }
+        memset(cov, 0, sizeof(float) * CAL_DECK_COV);
         return;
     }
     for (int i = 0; i < NP; i++) {
@@ -221,12 +230,12 @@ static void std_errors_from(const float *tri, float *sd, float cov[NP][NP])
             s += inv[i][k] * inv[i][k];
         }
         sd[i] = sqrtf(s);
-        for (int j = 0; j < NP; j++) {
+        for (int j = i; j < NP; j++) {
             float c = 0.0f;
             for (int k = 0; k < NP; k++) {
                 c += inv[i][k] * inv[j][k];
             }
-            cov[i][j] = c;
+            cov[linalg_tri_index(NP, i, j)] = c;
         }
     }
 }
@@ -253,10 +262,11 @@ static float heading_with(const struct cal_plane_deck_problem *p, const float *t
 /* Data-only standard errors of θ (sd, from the triangle without priors) and of the
  * rotation about the vertical, (W12 − W21)/2, in deg (its heading effect is itself). cov:
  * scratch. */
-static float data_only_errors(const float *tri, float *sd, float cov[NP][NP])
+static float data_only_errors(const float *tri, float *sd, float *cov)
 {
     std_errors_from(tri, sd, cov);
-    float rot_var = 0.25f * (cov[T_W12][T_W12] + cov[T_W21][T_W21] - 2.0f * cov[T_W12][T_W21]);
+    float rot_var = 0.25f * (cov_at(cov, T_W12, T_W12) + cov_at(cov, T_W21, T_W21) -
+                             2.0f * cov_at(cov, T_W12, T_W21));
     return sqrtf(fmaxf(rot_var, 0.0f)) * DEG_PER_RAD;
 }
 
@@ -451,7 +461,7 @@ static int hold_decision(struct cal_plane_deck_work *w)
     const float horiz0 = w->horiz0;
     float sd[NP];
     build_rest(p, t, 0, w->tri);
-    float rot_sd_deg = data_only_errors(w->tri, sd, w->cov);
+    float rot_sd_deg = data_only_errors(w->tri, sd, w->tri);   /* the triangle's memory */
     int hold = 0;
     if (isfinite(rot_sd_deg) && rot_sd_deg <= CAL_DECK_TERM_MAX_DEG && isfinite(sd[T_W12])) {
         info->rotation_fitted = 1;
@@ -561,8 +571,9 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
     if (!(pj.gap_deg <= w->max_gap_deg)) {
         return work_fail(w, CAL_FAIL_POOR_COVERAGE);
     }
-    onsite_params_from_hard_soft(&w->params, &w->w, w->h);
-    if (!onsite_params_valid(&w->params)) {
+    struct onsite_params params;   /* made again at the end (the same call on the same w, h) */
+    onsite_params_from_hard_soft(&params, &w->w, w->h);
+    if (!onsite_params_valid(&params)) {
         return work_fail(w, CAL_FAIL_NUMERICAL);
     }
     /* Covariance for the prediction: the weak priors only, so a held term carries the
@@ -587,9 +598,7 @@ int cal_plane_deck_predict_begin(struct cal_plane_deck_work *w)
     w->half = 0;
     float sd[NP];
     build_rest(&w->p, w->t, 1, w->tri);
-    /* Zeroed: a singular triangle leaves cov unwritten (sd then infinite). */
-    memset(w->cov, 0, sizeof w->cov);
-    std_errors_from(w->tri, sd, w->cov);
+    std_errors_from(w->tri, sd, w->cov);   /* cov over the triangle (read first) */
     mat3f_t wt;
     vec3f_t h;
     unpack(&w->p, w->t, &wt, &h);
@@ -626,7 +635,7 @@ static void predict_attitude(struct cal_plane_deck_work *w, int index)
     float var = 0.0f;
     for (int i = 0; i < NP; i++) {
         for (int j = 0; j < NP; j++) {
-            var += grad[i] * w->cov[i][j] * grad[j];
+            var += grad[i] * cov_at(w->cov, i, j) * grad[j];
         }
     }
     w->ss += fmaxf(var, 0.0f);
@@ -657,7 +666,7 @@ enum cal_reason cal_plane_deck_end(struct cal_plane_deck_work *w)
     struct cal_result *io = w->io;
     struct cal_quality *q = &io->quality;
     w->info->heading_sigma_deg = w->sigma_deg;
-    io->params = w->params;
+    onsite_params_from_hard_soft(&io->params, &w->w, w->h);
     io->soft_w = w->w;
     io->hard_iron_ut = w->h;
     q->field_ut = w->horiz;

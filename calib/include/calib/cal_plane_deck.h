@@ -156,6 +156,8 @@ enum cal_deck_phase {
 #define CAL_DECK_PREDICT_ATTITUDES 36
 /* The packed triangle of the Givens QR: 12 parameters and the residual column. */
 #define CAL_DECK_TRI ((CAL_DECK_PARAMS + 1) * (CAL_DECK_PARAMS + 2) / 2)
+/* The covariance's packed upper triangle. */
+#define CAL_DECK_COV (CAL_DECK_PARAMS * (CAL_DECK_PARAMS + 1) / 2)
 
 struct cal_plane_deck_work {
     enum cal_deck_phase phase;
@@ -175,11 +177,13 @@ struct cal_plane_deck_work {
     float horiz0;                       /* the 2-D start's horizontal field */
     mat3f_t w, winv;
     vec3f_t h;
-    struct onsite_params params;
     float horiz, vert, horiz_fit, vert_fit, tilt_eval;
     float ss, sigma_deg;
-    float tri[CAL_DECK_TRI];            /* the triangle being built */
-    float cov[CAL_DECK_PARAMS][CAL_DECK_PARAMS];
+    /* The triangle being built; once inverted, the covariance (packed upper triangle). */
+    union {
+        float tri[CAL_DECK_TRI];
+        float cov[CAL_DECK_COV];
+    };
 };
 
 enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct ellipsoid_acc *mag,
