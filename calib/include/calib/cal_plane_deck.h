@@ -175,7 +175,7 @@ struct cal_plane_deck_work {
     float t[CAL_DECK_PARAMS];           /* θ */
     float weak_w[CAL_DECK_PARAMS];      /* the weak priors' 1/σ (the prediction's) */
     float horiz0;                       /* the 2-D start's horizontal field */
-    mat3f_t w, winv;
+    mat3f_t w;
     vec3f_t h;
     float horiz, vert, horiz_fit, vert_fit, tilt_eval;
     float ss, sigma_deg;

@@ -110,12 +110,15 @@ struct cal_solve_job {
     int ref_n;
     float field_sum, dip_sum;
     struct cal_space_options opt;
-    enum cal_reason plane_why;   /* plane modes: the reason so far */
-    int plane_deck;              /* plane circle: the rolling-deck stages run */
-    /* One mode's work at a time (space modes, or the plane circle's rolling-deck fit). */
+    /* One mode's work at a time: the space modes', or the plane modes' (reason so far, and
+     * the plane circle's rolling-deck fit). */
     union {
         struct cal_space_moments_work space;
-        struct cal_plane_deck_work deck;
+        struct {
+            enum cal_reason plane_why;
+            int plane_deck;              /* 1: the rolling-deck stages run */
+            struct cal_plane_deck_work deck;
+        };
     };
 };
 
