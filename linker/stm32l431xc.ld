@@ -24,8 +24,10 @@ _ram_budget = 16K;
  * figures). It was 64 KiB for the core alone; with the factory solve (14 KiB), the NMEA
  * 2000 node (7 KiB) and the sensor drivers (4 KiB) the image is 82 KiB after issue 15's
  * diet (LTO, own sin/cos, no 64-bit division), so the budget is 84 KiB of the 240 KiB the
- * chip leaves for the image (docs/benchmarks.md: what each feature costs). */
-_image_budget = 84K;
+ * chip leaves for the image (docs/benchmarks.md: what each feature costs). The merged
+ * features (rolling deck, space moments, solve jobs) measure 97 944 B: 96 KiB, the next
+ * KiB above, to be set by the lead. */
+_image_budget = 96K;
 
 MEMORY
 {

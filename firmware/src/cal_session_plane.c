@@ -128,7 +128,7 @@ static enum cal_reason deviation_solve(struct cal_session *s)
     struct cal_quality *q = &s->result.quality;
     onsite_params_identity(&s->result.params);
     if (p->n >= 5) {
-        struct cal_result *field_fit = &s->plane_field_fit;
+        struct cal_result *field_fit = &s->job.plane_field_fit;
         struct cal_plane_options opt;
         plane_options(s, &opt);
         if (cal_plane_points_solve(p->mag_ut, p->acc_g, p->n, &opt, field_fit) == CAL_OK) {

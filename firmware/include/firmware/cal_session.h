@@ -117,7 +117,11 @@ struct cal_solve_job {
         struct {
             enum cal_reason plane_why;
             int plane_deck;              /* 1: the rolling-deck stages run */
-            struct cal_plane_deck_work deck;
+            union {
+                struct cal_plane_deck_work deck;     /* PLANE_CIRCLE on a rolling deck */
+                struct cal_result plane_field_fit;   /* PLANE_POINTS with references: the 2-D
+                                                        field fit (within the plane stage) */
+            };
         };
     };
 };
@@ -161,7 +165,6 @@ struct cal_session {
     struct cal_result result;
     struct cal_acc_offset_result acc_offset; /* SPACE_POINTS: the accelerometer offset step */
     struct deviation_params deviation; /* PLANE_POINTS with references */
-    struct cal_result plane_field_fit; /* PLANE_POINTS with references: the 2-D field fit */
     struct cal_deck_info deck;         /* PLANE_CIRCLE: what the rolling-deck fit determined */
     struct cal_deck_hz_est hz_est;     /* PLANE_CIRCLE: running hz of a rolling turn */
     struct onsite_record pending;      /* what SAVE would store (valid when result OK) */
