@@ -605,8 +605,8 @@ int cal_plane_deck_predict_begin(struct cal_plane_deck_work *w)
     w->ss = 0.0f;
     w->count = 0;
     w->attitude = 0;
-    mat3f_t winv;   /* made again for every attitude (the same call on the same W) */
-    w->phase = mat3f_inverse(&wt, &winv, 1e-6f) ? CAL_DECK_PHASE_PREDICT : CAL_DECK_PHASE_PREDICTED;
+    /* W⁻¹ after the covariance: it shares the triangle's memory, now read. */
+    w->phase = mat3f_inverse(&wt, &w->winv, 1e-6f) ? CAL_DECK_PHASE_PREDICT : CAL_DECK_PHASE_PREDICTED;
     w->sigma_deg = NAN;
     return 0;
 }
@@ -617,17 +617,14 @@ static void predict_attitude(struct cal_plane_deck_work *w, int index)
 {
     const struct cal_plane_deck_problem *p = &w->p;
     const float *t = w->t;
-    mat3f_t wt, winv;
-    vec3f_t h;
-    unpack(p, t, &wt, &h);
-    (void)mat3f_inverse(&wt, &winv, 1e-6f);   /* invertible: cal_plane_deck_predict_begin */
+    vec3f_t h = vec3f(p->s * t[T_HX], p->s * t[T_HY], p->s * t[T_HZ]);
     const int set = index / 12, k = index % 12;
     float th = (set == 2) ? w->tilt_eval * RAD_PER_DEG : 0.0f;
     float ph = (set == 1) ? w->tilt_eval * RAD_PER_DEG : 0.0f;
     mat3f_t rnc = carrier_to_ned((float)k * 30.0f * RAD_PER_DEG, th, ph);
     vec3f_t b = mat3f_tmul_vec(&rnc, vec3f(w->horiz_fit, 0.0f, w->vert_fit));
     vec3f_t g = mat3f_tmul_vec(&rnc, vec3f(0.0f, 0.0f, 1.0f));
-    vec3f_t m = vec3f_add(mat3f_mul_vec(&winv, b), h);
+    vec3f_t m = vec3f_add(mat3f_mul_vec(&w->winv, b), h);
     float grad[NP];
     const float h0 = heading_with(p, t, m, g);
     for (int j = 0; j < NP; j++) {
@@ -636,10 +633,20 @@ static void predict_attitude(struct cal_plane_deck_work *w, int index)
         tp[j] += FD_STEP;
         grad[j] = angle_wrap_180(heading_with(p, tp, m, g) - h0) / FD_STEP;
     }
+    /* gradᵀ·cov·grad in the one-go order (j = 0..NP-1 for every i); the packed triangle is
+     * read below the diagonal by symmetry. base[i]: index of (i, i). */
+    int base[NP];
+    base[0] = 0;
+    for (int i = 1; i < NP; i++) {
+        base[i] = base[i - 1] + NP - (i - 1);
+    }
     float var = 0.0f;
     for (int i = 0; i < NP; i++) {
-        for (int j = 0; j < NP; j++) {
-            var += grad[i] * cov_at(w->cov, i, j) * grad[j];
+        for (int j = 0; j < i; j++) {
+            var += grad[i] * w->cov[base[j] + i - j] * grad[j];
+        }
+        for (int j = i; j < NP; j++) {
+            var += grad[i] * w->cov[base[i] + j - i] * grad[j];
         }
     }
     w->ss += fmaxf(var, 0.0f);

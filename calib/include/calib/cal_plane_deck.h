@@ -179,10 +179,14 @@ struct cal_plane_deck_work {
     vec3f_t h;
     float horiz, vert, horiz_fit, vert_fit, tilt_eval;
     float ss, sigma_deg;
-    /* The triangle being built; once inverted, the covariance (packed upper triangle). */
+    /* The triangle being built; once inverted, the covariance (packed upper triangle) and
+     * W⁻¹ for the prediction's test attitudes. */
     union {
         float tri[CAL_DECK_TRI];
-        float cov[CAL_DECK_COV];
+        struct {
+            float cov[CAL_DECK_COV];
+            mat3f_t winv;
+        };
     };
 };
 
