@@ -2,8 +2,8 @@
 """Output cadence during a calibration solve, from Cortex-M4 instruction counts under QEMU.
 
 Runs compass-bench.elf (targets/mps2-an386/bench_main.c) with `-icount shift=0` on a
-SPACE_ROTATION and a SPACE_POINTS calibration and a 24-position factory calibration
-(FACTORY,END) at 50 Hz sampling with the highest output
+SPACE_ROTATION and a SPACE_POINTS calibration, a 24-position factory calibration
+(FACTORY,END) and a PLANE_CIRCLE on a rolling deck at 50 Hz sampling with the highest output
 rate (SET,BAUD,115200 then SET,RATE,50: an output epoch on every sample). The image reads
 SysTick around every app_poll and around every solve-job step and prints one trace line a
 poll ("T <sim µs> <samples> <epoch> <instructions> <step instructions> <emulator>").
@@ -133,7 +133,10 @@ def main():
     with tempfile.TemporaryDirectory() as work:
         cases = [("SPACE_ROTATION", os.path.join(args.scenarios, "rotation_eval.scn"), "SPACE_ROTATION:0:2"),
                  ("SPACE_POINTS", os.path.join(args.scenarios, "space12_eval.scn"), "SPACE_POINTS:0:12"),
-                 ("FACTORY", os.path.join(args.scenarios, "factory_procedure.scn"), "24")]
+                 ("FACTORY", os.path.join(args.scenarios, "factory_procedure.scn"), "24"),
+                 # A PLANE_CIRCLE on a rolling deck: the 2-D start, the deck fit's
+                 # Gauss–Newton halves, its prediction (cal_plane_deck.h).
+                 ("PLANE_CIRCLE_DECK", os.path.join(args.scenarios, "plane_deck_roll10.scn"), "PLANE_CIRCLE:0:2")]
         for name, scn, session in cases:
             polls, result, bench = run_case(args, name, scn, session, work)
             steps = [p[4] for p in polls if p[4]]
