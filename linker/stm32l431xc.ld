@@ -25,9 +25,9 @@ _ram_budget = 16K;
  * 2000 node (7 KiB) and the sensor drivers (4 KiB) the image is 82 KiB after issue 15's
  * diet (LTO, own sin/cos, no 64-bit division), so the budget is 84 KiB of the 240 KiB the
  * chip leaves for the image (docs/benchmarks.md: what each feature costs). The merged
- * features (rolling deck, space moments, solve jobs) measure 97 944 B: 96 KiB, the next
- * KiB above, to be set by the lead. */
-_image_budget = 96K;
+ * features (rolling deck, space moments, solve jobs) with the deck fit's job stages measure
+ * 98 392 B: 97 KiB, the next KiB above (for the lead to set). */
+_image_budget = 97K;
 
 MEMORY
 {

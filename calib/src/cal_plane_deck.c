@@ -498,7 +498,9 @@ static int hold_decision(struct cal_plane_deck_work *w)
     return hold;
 }
 
-int cal_plane_deck_iterate(struct cal_plane_deck_work *w)
+/* The iterating stages are noinline: with LTO their frames would otherwise join the solve
+ * job's step frame, which is on the stack under every other mode's stages too. */
+__attribute__((noinline)) int cal_plane_deck_iterate(struct cal_plane_deck_work *w)
 {
     switch (w->phase) {
     case CAL_DECK_PHASE_START:
@@ -585,7 +587,7 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
     return CAL_OK;
 }
 
-int cal_plane_deck_predict_begin(struct cal_plane_deck_work *w)
+__attribute__((noinline)) int cal_plane_deck_predict_begin(struct cal_plane_deck_work *w)
 {
     if (w->phase != CAL_DECK_PHASE_PREDICT_BEGIN) {
         return 0;
@@ -653,7 +655,7 @@ static void predict_attitude(struct cal_plane_deck_work *w, int index)
     w->count++;
 }
 
-int cal_plane_deck_predict(struct cal_plane_deck_work *w, int attitudes)
+__attribute__((noinline)) int cal_plane_deck_predict(struct cal_plane_deck_work *w, int attitudes)
 {
     if (w->phase != CAL_DECK_PHASE_PREDICT) {
         return 0;
