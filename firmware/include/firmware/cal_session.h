@@ -110,7 +110,20 @@ struct cal_solve_job {
     int ref_n;
     float field_sum, dip_sum;
     struct cal_space_options opt;
-    struct cal_space_moments_work space;
+    /* One mode's work at a time: the space modes', or the plane modes' (reason so far, and
+     * the plane circle's rolling-deck fit). */
+    union {
+        struct cal_space_moments_work space;
+        struct {
+            enum cal_reason plane_why;
+            int plane_deck;              /* 1: the rolling-deck stages run */
+            union {
+                struct cal_plane_deck_work deck;     /* PLANE_CIRCLE on a rolling deck */
+                struct cal_result plane_field_fit;   /* PLANE_POINTS with references: the 2-D
+                                                        field fit (within the plane stage) */
+            };
+        };
+    };
 };
 
 struct cal_session {
@@ -156,7 +169,6 @@ struct cal_session {
     /* result */
     struct cal_result result;
     struct deviation_params deviation; /* PLANE_POINTS with references */
-    struct cal_result plane_field_fit; /* PLANE_POINTS with references: the 2-D field fit */
     struct cal_deck_info deck;         /* PLANE_CIRCLE: what the rolling-deck fit determined */
     struct cal_deck_hz_est hz_est;     /* PLANE_CIRCLE: running hz of a rolling turn */
     struct onsite_record pending;      /* what SAVE would store (valid when result OK) */
