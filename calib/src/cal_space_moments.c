@@ -27,13 +27,21 @@ static enum cal_reason check_field(float natural_ut, float expected_ut, const st
     return (natural_ut >= CAL_FIELD_MIN_UT && natural_ut <= CAL_FIELD_MAX_UT) ? CAL_OK : CAL_FAIL_FIELD_IMPLAUSIBLE;
 }
 
-static enum cal_reason fit_model(const struct ellipsoid_acc *acc, float expected, const struct cal_space_options *opt,
+/* A model fit in two parts (two job steps): the algebraic solve and its field check ... */
+static enum cal_reason fit_start(const struct ellipsoid_acc *acc, float expected, const struct cal_space_options *opt,
                                  int sphere, struct ellipsoid_solution *sol)
 {
     enum cal_reason r = sphere ? ellipsoid_fit_solve_sphere(acc, expected, sol) : ellipsoid_fit_solve(acc, expected, sol);
     if (r == CAL_OK) {
         r = check_field(sol->natural_field_ut, expected, opt);
     }
+    return r;
+}
+
+/* ... then the refinement on the moments and its checks (r: the start's reason). */
+static enum cal_reason fit_refine(const struct ellipsoid_acc *acc, float expected, const struct cal_space_options *opt,
+                                  int sphere, struct ellipsoid_solution *sol, enum cal_reason r)
+{
     if (r == CAL_OK) {
         /* Gauss-Newton from the algebraic start converges in a few steps (the problem is
          * nearly linear there); more only costs instructions. */
@@ -85,13 +93,23 @@ enum cal_reason cal_space_moments_stage_begin(struct cal_space_moments_work *w, 
 
 void cal_space_moments_stage_full(struct cal_space_moments_work *w)
 {
-    w->r_full = fit_model(w->acc, w->expected, w->opt, 0, &w->full);
+    w->r_full = fit_start(w->acc, w->expected, w->opt, 0, &w->full);
+}
+
+void cal_space_moments_stage_full_refine(struct cal_space_moments_work *w)
+{
+    w->r_full = fit_refine(w->acc, w->expected, w->opt, 0, &w->full, w->r_full);
     w->rms_full = (w->r_full == CAL_OK) ? ellipsoid_moments_residual_rms_ut(w->acc, &w->full) : INFINITY;
 }
 
 void cal_space_moments_stage_sphere(struct cal_space_moments_work *w)
 {
-    w->r_sphere = fit_model(w->acc, w->expected, w->opt, 1, &w->sphere);
+    w->r_sphere = fit_start(w->acc, w->expected, w->opt, 1, &w->sphere);
+}
+
+void cal_space_moments_stage_sphere_refine(struct cal_space_moments_work *w)
+{
+    w->r_sphere = fit_refine(w->acc, w->expected, w->opt, 1, &w->sphere, w->r_sphere);
     w->rms_sphere = (w->r_sphere == CAL_OK) ? ellipsoid_moments_residual_rms_ut(w->acc, &w->sphere) : INFINITY;
 }
 
@@ -249,7 +267,9 @@ enum cal_reason cal_space_solve_moments(const struct ellipsoid_acc *acc, const s
         return r;
     }
     cal_space_moments_stage_full(&w);
+    cal_space_moments_stage_full_refine(&w);
     cal_space_moments_stage_sphere(&w);
+    cal_space_moments_stage_sphere_refine(&w);
     r = cal_space_moments_stage_select(&w);
     if (r != CAL_OK) {
         return r;

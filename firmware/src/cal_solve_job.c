@@ -10,8 +10,10 @@
 enum stage {
     STAGE_NONE = 0,
     STAGE_SPACE_BEGIN,      /* options, the accelerometer's offset, input checks */
-    STAGE_FULL,             /* 10-term algebraic fit and its refinement on the moments */
-    STAGE_SPHERE,           /* sphere fit and its refinement */
+    STAGE_FULL,             /* 10-term algebraic fit */
+    STAGE_FULL_REFINE,      /* its refinement on the moments */
+    STAGE_SPHERE,           /* sphere fit */
+    STAGE_SPHERE_REFINE,    /* its refinement */
     STAGE_SELECT,           /* model choice, residual */
     STAGE_ROTATION,         /* rotation step, dip */
     STAGE_PREDICT_BEGIN,    /* parameter covariance */
@@ -77,9 +79,15 @@ static int step(struct cal_session *s, const struct compass_model *model)
         return (r == CAL_OK) ? STAGE_FULL : solved(s, r);
     case STAGE_FULL:
         cal_space_moments_stage_full(w);
+        return STAGE_FULL_REFINE;
+    case STAGE_FULL_REFINE:
+        cal_space_moments_stage_full_refine(w);
         return STAGE_SPHERE;
     case STAGE_SPHERE:
         cal_space_moments_stage_sphere(w);
+        return STAGE_SPHERE_REFINE;
+    case STAGE_SPHERE_REFINE:
+        cal_space_moments_stage_sphere_refine(w);
         return STAGE_SELECT;
     case STAGE_SELECT:
         r = cal_space_moments_stage_select(w);

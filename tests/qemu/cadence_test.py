@@ -164,10 +164,17 @@ def main():
                 if cpi == 1.5 and max(steps) * cpi / CLOCK_HZ * 1e6 >= SAMPLE_US:
                     print("FAIL %s: a step is longer than a sample interval" % name)
                     failures += 1
-            if n_late_b == 0:
-                # The comparison must show what the job fixes, or the model proves nothing.
-                print("FAIL %s: the solve in one go shows no late epoch: the model cannot tell" % name)
+            # The comparison must show what the job fixes, or the model proves nothing: a
+            # solve that blocks for more than two sample intervals (at 1.5 cycles per
+            # instruction) in one go must make an epoch late. A shorter one (the moments-only
+            # space solves) may fit, and is reported only.
+            one_go_us = total * 1.5 / CLOCK_HZ * 1e6
+            if one_go_us > 2 * SAMPLE_US and n_late_b == 0:
+                print("FAIL %s: the solve in one go (%.1f ms) shows no late epoch: the model cannot tell"
+                      % (name, one_go_us / 1000))
                 failures += 1
+            elif n_late_b == 0:
+                print("  in one go it blocks %.1f ms: within the cadence even without the job" % (one_go_us / 1000))
     print("%d failures" % failures)
     return 1 if failures else 0
 

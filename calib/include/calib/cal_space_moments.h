@@ -37,8 +37,10 @@ enum cal_reason cal_space_solve_moments(const struct ellipsoid_acc *acc, const s
 /* The same solve in stages, for a caller that spreads it over main-loop passes (the
  * firmware's solve job). cal_space_solve_moments() is exactly this sequence:
  *     r = cal_space_moments_stage_begin(&w, acc, rot, opt, coverage_pct, out);  (input checks)
- *     cal_space_moments_stage_full(&w);          (10-term algebraic fit and its refinement)
- *     cal_space_moments_stage_sphere(&w);        (sphere fit and its refinement)
+ *     cal_space_moments_stage_full(&w);          (10-term algebraic fit, field check)
+ *     cal_space_moments_stage_full_refine(&w);   (its refinement on the moments, checks)
+ *     cal_space_moments_stage_sphere(&w);        (sphere fit, field check)
+ *     cal_space_moments_stage_sphere_refine(&w); (its refinement, checks)
  *     r = cal_space_moments_stage_select(&w);    (model choice, residual)
  *     cal_space_moments_stage_rotation(&w);      (rotation step, dip)
  *     cal_space_moments_stage_predict_begin(&w); (covariance)
@@ -69,7 +71,9 @@ enum cal_reason cal_space_moments_stage_begin(struct cal_space_moments_work *w, 
                                               const struct cal_space_options *opt, float coverage_pct,
                                               struct cal_result *out);
 void cal_space_moments_stage_full(struct cal_space_moments_work *w);
+void cal_space_moments_stage_full_refine(struct cal_space_moments_work *w);
 void cal_space_moments_stage_sphere(struct cal_space_moments_work *w);
+void cal_space_moments_stage_sphere_refine(struct cal_space_moments_work *w);
 enum cal_reason cal_space_moments_stage_select(struct cal_space_moments_work *w);
 void cal_space_moments_stage_rotation(struct cal_space_moments_work *w);
 void cal_space_moments_stage_predict_begin(struct cal_space_moments_work *w);
