@@ -33,7 +33,7 @@ void cal_space_options_default(struct cal_space_options *opt)
     opt->acc_offset_std_err_g = 0.0f;
 }
 
-static enum cal_reason fail(struct cal_result *out, enum cal_reason why)
+enum cal_reason cal_space_fail(struct cal_result *out, enum cal_reason why)
 {
     onsite_params_identity(&out->params);
     out->quality.reason = why;
@@ -41,7 +41,7 @@ static enum cal_reason fail(struct cal_result *out, enum cal_reason why)
 }
 
 /* Field strength within the expected ± tolerance, or the worldwide range. */
-static enum cal_reason check_field(float natural_ut, float expected_ut, const struct cal_space_options *opt)
+enum cal_reason cal_space_check_field(float natural_ut, float expected_ut, const struct cal_space_options *opt)
 {
     if (expected_ut > 0.0f) {
         return (fabsf(natural_ut / expected_ut - 1.0f) * 100.0f > opt->field_tol_pct) ? CAL_FAIL_FIELD_IMPLAUSIBLE
@@ -72,14 +72,14 @@ enum cal_reason cal_space_stage_begin(struct cal_space_work *w, const struct ell
     q->spread_ratio = ellipsoid_acc_spread_ratio(acc);
 
     if (n < 0 || n > MAX_RETAINED || opt->min_points < ELLIPSOID_TERMS) {
-        return fail(out, CAL_FAIL_INVALID_INPUT);
+        return cal_space_fail(out, CAL_FAIL_INVALID_INPUT);
     }
     if (acc->count < opt->min_points || n < ELLIPSOID_TERMS) {
-        return fail(out, CAL_FAIL_TOO_FEW_POINTS);
+        return cal_space_fail(out, CAL_FAIL_TOO_FEW_POINTS);
     }
     for (int i = 0; i < n; i++) {
         if (!vec3f_is_finite(mag_ut[i]) || !vec3f_is_finite(acc_g[i])) {
-            return fail(out, CAL_FAIL_INVALID_INPUT);
+            return cal_space_fail(out, CAL_FAIL_INVALID_INPUT);
         }
     }
     w->expected = (opt->expected_field_ut > 0.0f && isfinite(opt->expected_field_ut))
@@ -95,7 +95,7 @@ void cal_space_stage_full_solve(struct cal_space_work *w)
 {
     enum cal_reason r = ellipsoid_fit_solve(w->acc, w->expected, &w->full);
     if (r == CAL_OK) {
-        r = check_field(w->full.natural_field_ut, w->expected, w->opt);
+        r = cal_space_check_field(w->full.natural_field_ut, w->expected, w->opt);
     }
     if (r == CAL_OK) {
         r = ellipsoid_fit_refine_begin(&w->refine, &w->full, w->mag_ut, w->n, w->opt->refine_iterations);
@@ -124,13 +124,13 @@ void cal_space_stage_sphere(struct cal_space_work *w)
     struct ellipsoid_solution *sol = &w->sphere;
     enum cal_reason r = ellipsoid_fit_solve_sphere(w->acc, w->expected, sol);
     if (r == CAL_OK) {
-        r = check_field(sol->natural_field_ut, w->expected, w->opt);
+        r = cal_space_check_field(sol->natural_field_ut, w->expected, w->opt);
     }
     if (r == CAL_OK) {
         r = ellipsoid_fit_refine_sphere(sol, w->mag_ut, w->n, w->opt->refine_iterations);
     }
     if (r == CAL_OK) {
-        r = check_field(sol->natural_field_ut, w->expected, w->opt);
+        r = cal_space_check_field(sol->natural_field_ut, w->expected, w->opt);
     }
     w->r_sphere = r;
 }
@@ -158,7 +158,7 @@ enum cal_reason cal_space_stage_select(struct cal_space_work *w)
             if (r_full == CAL_FAIL_FIELD_IMPLAUSIBLE || r_full == CAL_FAIL_SOFT_IRON_IMPLAUSIBLE) {
                 q->field_ut = w->full.natural_field_ut;
             }
-            return fail(out, r_full);
+            return cal_space_fail(out, r_full);
         }
         use_sphere = 1;
     }
@@ -174,7 +174,7 @@ enum cal_reason cal_space_stage_select(struct cal_space_work *w)
     if (!(q->residual_pct <= w->opt->max_residual_pct)) {
         /* A sphere standing in for a failed full fit that does not fit either: the full
          * fit's reason (e.g. NOT_ELLIPSOID) says more than "residual too large". */
-        return fail(out, (use_sphere && r_full != CAL_OK) ? r_full : CAL_FAIL_RESIDUAL_TOO_LARGE);
+        return cal_space_fail(out, (use_sphere && r_full != CAL_OK) ? r_full : CAL_FAIL_RESIDUAL_TOO_LARGE);
     }
     return CAL_OK;
 }
@@ -212,7 +212,7 @@ enum cal_reason cal_space_stage_rotation(struct cal_space_work *w)
                      : cal_rotation_solve_acc_offset(&sol.w, sol.hard_iron_ut, mag_ut, acc_g, opt->acc_offset_g, n, 8,
                                                      &rr);
         if (r != CAL_OK && !separate) {
-            return fail(out, r);
+            return cal_space_fail(out, r);
         }
         if (r == CAL_OK) {
             int rn = separate ? opt->rotation_n : n;
@@ -296,7 +296,7 @@ enum cal_reason cal_space_stage_finish(struct cal_space_work *w)
     if (q->heading_error_deg > opt->max_predicted_error_deg &&
         q->heading_error_deg > CAL_MAX_GEOMETRY_DILUTION * noise_deg) {
         /* Fits the points, but the points do not pin it: refuse rather than mislead. */
-        return fail(out, CAL_FAIL_POOR_COVERAGE);
+        return cal_space_fail(out, CAL_FAIL_POOR_COVERAGE);
     }
 
     /* Reported: the largest error expected over attitudes. The rotation step's error moves
@@ -316,7 +316,7 @@ enum cal_reason cal_space_stage_finish(struct cal_space_work *w)
     mat3f_t a = mat3f_mul(&rot, &sol.w);
     onsite_params_from_hard_soft(&out->params, &a, sol.hard_iron_ut);
     if (!onsite_params_valid(&out->params)) {
-        return fail(out, CAL_FAIL_NUMERICAL);
+        return cal_space_fail(out, CAL_FAIL_NUMERICAL);
     }
     q->reason = CAL_OK;
     return CAL_OK;

@@ -11,29 +11,13 @@
 #define CAL_MOMENTS_REFINE_MAX_ITER 3
 #define CAL_PREDICT_MAX_SAMPLES 200
 
-static enum cal_reason fail(struct cal_result *out, enum cal_reason why)
-{
-    onsite_params_identity(&out->params);
-    out->quality.reason = why;
-    return why;
-}
-
-static enum cal_reason check_field(float natural_ut, float expected_ut, const struct cal_space_options *opt)
-{
-    if (expected_ut > 0.0f) {
-        return (fabsf(natural_ut / expected_ut - 1.0f) * 100.0f > opt->field_tol_pct) ? CAL_FAIL_FIELD_IMPLAUSIBLE
-                                                                                    : CAL_OK;
-    }
-    return (natural_ut >= CAL_FIELD_MIN_UT && natural_ut <= CAL_FIELD_MAX_UT) ? CAL_OK : CAL_FAIL_FIELD_IMPLAUSIBLE;
-}
-
 /* A model fit in two parts (two job steps): the algebraic solve and its field check ... */
 static enum cal_reason fit_start(const struct ellipsoid_acc *acc, float expected, const struct cal_space_options *opt,
                                  int sphere, struct ellipsoid_solution *sol)
 {
     enum cal_reason r = sphere ? ellipsoid_fit_solve_sphere(acc, expected, sol) : ellipsoid_fit_solve(acc, expected, sol);
     if (r == CAL_OK) {
-        r = check_field(sol->natural_field_ut, expected, opt);
+        r = cal_space_check_field(sol->natural_field_ut, expected, opt);
     }
     return r;
 }
@@ -50,7 +34,7 @@ static enum cal_reason fit_refine(const struct ellipsoid_acc *acc, float expecte
         r = ellipsoid_moments_refine(acc, sol, sphere, iters);
     }
     if (r == CAL_OK && sphere) {
-        r = check_field(sol->natural_field_ut, expected, opt);
+        r = cal_space_check_field(sol->natural_field_ut, expected, opt);
     }
     if (r == CAL_OK && !sphere && !(sol->axis_ratio <= ELLIPSOID_MAX_AXIS_RATIO)) {
         r = CAL_FAIL_SOFT_IRON_IMPLAUSIBLE;
@@ -82,10 +66,10 @@ enum cal_reason cal_space_moments_stage_begin(struct cal_space_moments_work *w, 
     q->coverage_pct = coverage_pct;
 
     if (opt->min_points < ELLIPSOID_TERMS || !vec3f_is_finite(opt->acc_offset_g)) {
-        return fail(out, CAL_FAIL_INVALID_INPUT);
+        return cal_space_fail(out, CAL_FAIL_INVALID_INPUT);
     }
     if (acc->count < opt->min_points) {
-        return fail(out, CAL_FAIL_TOO_FEW_POINTS);
+        return cal_space_fail(out, CAL_FAIL_TOO_FEW_POINTS);
     }
     w->expected = (opt->expected_field_ut > 0.0f && isfinite(opt->expected_field_ut)) ? opt->expected_field_ut : 0.0f;
     return CAL_OK;
@@ -129,7 +113,7 @@ enum cal_reason cal_space_moments_stage_select(struct cal_space_moments_work *w)
             if (r_full == CAL_FAIL_FIELD_IMPLAUSIBLE || r_full == CAL_FAIL_SOFT_IRON_IMPLAUSIBLE) {
                 q->field_ut = w->full.natural_field_ut;
             }
-            return fail(out, r_full);
+            return cal_space_fail(out, r_full);
         }
         use_sphere = 1;
     }
@@ -140,7 +124,7 @@ enum cal_reason cal_space_moments_stage_select(struct cal_space_moments_work *w)
     q->residual_rms_ut = use_sphere ? w->rms_sphere : w->rms_full;
     q->residual_pct = 100.0f * q->residual_rms_ut / w->sol.field_ut;
     if (!(q->residual_pct <= w->opt->max_residual_pct)) {
-        return fail(out, (use_sphere && r_full != CAL_OK) ? r_full : CAL_FAIL_RESIDUAL_TOO_LARGE);
+        return cal_space_fail(out, (use_sphere && r_full != CAL_OK) ? r_full : CAL_FAIL_RESIDUAL_TOO_LARGE);
     }
     return CAL_OK;
 }
@@ -236,7 +220,7 @@ enum cal_reason cal_space_moments_stage_finish(struct cal_space_moments_work *w)
     float noise_deg = (horiz_ut > 0.0f) ? DEG_PER_RAD * noise_ut / horiz_ut : INFINITY;
     if (q->heading_error_deg > opt->max_predicted_error_deg &&
         q->heading_error_deg > CAL_MAX_GEOMETRY_DILUTION * noise_deg) {
-        return fail(out, CAL_FAIL_POOR_COVERAGE);
+        return cal_space_fail(out, CAL_FAIL_POOR_COVERAGE);
     }
     float cos_dip = fmaxf(trig_cosf(dip_for_error * RAD_PER_DEG), 0.1f);
     float rot_term = w->rot_se_deg / cos_dip;
@@ -251,7 +235,7 @@ enum cal_reason cal_space_moments_stage_finish(struct cal_space_moments_work *w)
     mat3f_t a = mat3f_mul(&w->rot, &sol->w);
     onsite_params_from_hard_soft(&out->params, &a, sol->hard_iron_ut);
     if (!onsite_params_valid(&out->params)) {
-        return fail(out, CAL_FAIL_NUMERICAL);
+        return cal_space_fail(out, CAL_FAIL_NUMERICAL);
     }
     q->reason = CAL_OK;
     return CAL_OK;

@@ -140,6 +140,12 @@ struct cal_space_work {
     int predict_ok;
     struct cal_predict_state predict;
 };
+/* Shared by the points and the moments solve (cal_space_moments.h): a failed result
+ * (identity parameters, the reason) and the field-strength check (within the expected ±
+ * opt->field_tol_pct, or the worldwide range when none is expected). */
+enum cal_reason cal_space_fail(struct cal_result *out, enum cal_reason why);
+enum cal_reason cal_space_check_field(float natural_ut, float expected_ut, const struct cal_space_options *opt);
+
 enum cal_reason cal_space_stage_begin(struct cal_space_work *w, const struct ellipsoid_acc *acc, const vec3f_t *mag_ut,
                                       const vec3f_t *acc_g, int n, const struct cal_space_options *opt,
                                       struct cal_result *out);
