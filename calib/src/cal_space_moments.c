@@ -55,6 +55,7 @@ enum cal_reason cal_space_moments_stage_begin(struct cal_space_moments_work *w, 
     w->rot_se_deg = 0.0f;
     w->rotation_done = 0;
     w->predict_ok = 0;
+    w->expected = (opt->expected_field_ut > 0.0f && isfinite(opt->expected_field_ut)) ? opt->expected_field_ut : 0.0f;
     cal_quality_reset(&out->quality);
     out->hard_iron_ut = vec3f(0.0f, 0.0f, 0.0f);
     out->soft_w = mat3f_identity();
@@ -71,7 +72,6 @@ enum cal_reason cal_space_moments_stage_begin(struct cal_space_moments_work *w, 
     if (acc->count < opt->min_points) {
         return cal_space_fail(out, CAL_FAIL_TOO_FEW_POINTS);
     }
-    w->expected = (opt->expected_field_ut > 0.0f && isfinite(opt->expected_field_ut)) ? opt->expected_field_ut : 0.0f;
     return CAL_OK;
 }
 
