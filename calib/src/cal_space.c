@@ -50,6 +50,30 @@ enum cal_reason cal_space_check_field(float natural_ut, float expected_ut, const
     return (natural_ut >= CAL_FIELD_MIN_UT && natural_ut <= CAL_FIELD_MAX_UT) ? CAL_OK : CAL_FAIL_FIELD_IMPLAUSIBLE;
 }
 
+/* Parsimony: the soft-iron terms are kept only when they explain at least half of what
+ * the sphere leaves (rms ≤ rms_sphere / 2); below that they are fitting noise or a
+ * non-uniform field, and the sphere is the more accurate of the two. When the full
+ * model cannot be determined (too little of the sphere covered), the sphere still can. */
+enum cal_reason cal_space_choose_model(enum cal_reason r_full, enum cal_reason r_sphere, float rms_full,
+                                       float rms_sphere, float full_natural_field_ut, struct cal_quality *q,
+                                       int *use_sphere)
+{
+    if (r_full == CAL_OK) {
+        *use_sphere = (r_sphere == CAL_OK) && !(rms_full * CAL_SOFT_IRON_MIN_GAIN <= rms_sphere);
+        return CAL_OK;
+    }
+    int recoverable = (r_full == CAL_FAIL_POOR_COVERAGE || r_full == CAL_FAIL_NOT_ELLIPSOID ||
+                       r_full == CAL_FAIL_SOFT_IRON_IMPLAUSIBLE);
+    if (!recoverable || r_sphere != CAL_OK) {
+        if (r_full == CAL_FAIL_FIELD_IMPLAUSIBLE || r_full == CAL_FAIL_SOFT_IRON_IMPLAUSIBLE) {
+            q->field_ut = full_natural_field_ut;
+        }
+        return r_full;
+    }
+    *use_sphere = 1;
+    return CAL_OK;
+}
+
 /* ---- the solve in stages (cal_space.h): cal_space_solve() is their sequence ---- */
 
 enum cal_reason cal_space_stage_begin(struct cal_space_work *w, const struct ellipsoid_acc *acc, const vec3f_t *mag_ut,
@@ -144,23 +168,11 @@ enum cal_reason cal_space_stage_select(struct cal_space_work *w)
     const enum cal_reason r_full = w->r_full, r_sphere = w->r_sphere;
     float rms_full = (r_full == CAL_OK) ? ellipsoid_residual_rms_ut(&w->full, mag_ut, n) : INFINITY;
     float rms_sphere = (r_sphere == CAL_OK) ? ellipsoid_residual_rms_ut(&w->sphere, mag_ut, n) : INFINITY;
-    /* Parsimony: the soft-iron terms are kept only when they explain at least half of what
-     * the sphere leaves (rms ≤ rms_sphere / 2); below that they are fitting noise or a
-     * non-uniform field, and the sphere is the more accurate of the two. When the full
-     * model cannot be determined (too little of the sphere covered), the sphere still can. */
     int use_sphere;
-    if (r_full == CAL_OK) {
-        use_sphere = (r_sphere == CAL_OK) && !(rms_full * CAL_SOFT_IRON_MIN_GAIN <= rms_sphere);
-    } else {
-        int recoverable = (r_full == CAL_FAIL_POOR_COVERAGE || r_full == CAL_FAIL_NOT_ELLIPSOID ||
-                           r_full == CAL_FAIL_SOFT_IRON_IMPLAUSIBLE);
-        if (!recoverable || r_sphere != CAL_OK) {
-            if (r_full == CAL_FAIL_FIELD_IMPLAUSIBLE || r_full == CAL_FAIL_SOFT_IRON_IMPLAUSIBLE) {
-                q->field_ut = w->full.natural_field_ut;
-            }
-            return cal_space_fail(out, r_full);
-        }
-        use_sphere = 1;
+    enum cal_reason r = cal_space_choose_model(r_full, r_sphere, rms_full, rms_sphere, w->full.natural_field_ut, q,
+                                               &use_sphere);
+    if (r != CAL_OK) {
+        return cal_space_fail(out, r);
     }
     w->use_sphere = use_sphere;
     w->sol = use_sphere ? w->sphere : w->full;

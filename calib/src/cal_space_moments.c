@@ -104,18 +104,10 @@ enum cal_reason cal_space_moments_stage_select(struct cal_space_moments_work *w)
     const enum cal_reason r_full = w->r_full, r_sphere = w->r_sphere;
     /* Parsimony, as cal_space_solve: soft iron only when it halves what the sphere leaves. */
     int use_sphere;
-    if (r_full == CAL_OK) {
-        use_sphere = (r_sphere == CAL_OK) && !(w->rms_full * CAL_SOFT_IRON_MIN_GAIN <= w->rms_sphere);
-    } else {
-        int recoverable = (r_full == CAL_FAIL_POOR_COVERAGE || r_full == CAL_FAIL_NOT_ELLIPSOID ||
-                           r_full == CAL_FAIL_SOFT_IRON_IMPLAUSIBLE);
-        if (!recoverable || r_sphere != CAL_OK) {
-            if (r_full == CAL_FAIL_FIELD_IMPLAUSIBLE || r_full == CAL_FAIL_SOFT_IRON_IMPLAUSIBLE) {
-                q->field_ut = w->full.natural_field_ut;
-            }
-            return cal_space_fail(out, r_full);
-        }
-        use_sphere = 1;
+    enum cal_reason r = cal_space_choose_model(r_full, r_sphere, w->rms_full, w->rms_sphere,
+                                               w->full.natural_field_ut, q, &use_sphere);
+    if (r != CAL_OK) {
+        return cal_space_fail(out, r);
     }
     w->use_sphere = use_sphere;
     w->sol = use_sphere ? w->sphere : w->full;

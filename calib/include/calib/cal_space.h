@@ -145,6 +145,12 @@ struct cal_space_work {
  * opt->field_tol_pct, or the worldwide range when none is expected). */
 enum cal_reason cal_space_fail(struct cal_result *out, enum cal_reason why);
 enum cal_reason cal_space_check_field(float natural_ut, float expected_ut, const struct cal_space_options *opt);
+/* The model choice of both solves: CAL_OK with *use_sphere (soft iron kept only when it
+ * halves the sphere's residual; the sphere when the full model failed recoverably), or the
+ * full model's reason to fail with (q->field_ut set for a field or soft-iron failure). */
+enum cal_reason cal_space_choose_model(enum cal_reason r_full, enum cal_reason r_sphere, float rms_full,
+                                       float rms_sphere, float full_natural_field_ut, struct cal_quality *q,
+                                       int *use_sphere);
 
 enum cal_reason cal_space_stage_begin(struct cal_space_work *w, const struct ellipsoid_acc *acc, const vec3f_t *mag_ut,
                                       const vec3f_t *acc_g, int n, const struct cal_space_options *opt,
