@@ -102,11 +102,8 @@ enum cal_reason cal_rotation_solve(const mat3f_t *w, vec3f_t h, const vec3f_t *m
     return cal_rotation_solve_acc_offset(w, h, m, acc, vec3f(0.0f, 0.0f, 0.0f), n, max_iter, out);
 }
 
-enum cal_reason cal_rotation_solve_acc_offset(const mat3f_t *w, vec3f_t h, const vec3f_t *m, const vec3f_t *acc,
-                                              vec3f_t acc_offset_g, int n, int max_iter,
-                                              struct cal_rotation_result *out)
+void cal_rotation_result_reset(struct cal_rotation_result *out)
 {
-    const struct points pts = {w, h, m, acc, acc_offset_g};
     out->r = mat3f_identity();
     out->sin_dip = NAN;
     out->dip_deg = NAN;
@@ -115,6 +112,14 @@ enum cal_reason cal_rotation_solve_acc_offset(const mat3f_t *w, vec3f_t h, const
     out->observed_axes = 0;
     out->residual_rms = NAN;
     out->angle_deg = 0.0f;
+}
+
+enum cal_reason cal_rotation_solve_acc_offset(const mat3f_t *w, vec3f_t h, const vec3f_t *m, const vec3f_t *acc,
+                                              vec3f_t acc_offset_g, int n, int max_iter,
+                                              struct cal_rotation_result *out)
+{
+    const struct points pts = {w, h, m, acc, acc_offset_g};
+    cal_rotation_result_reset(out);
     if (n < 4) {
         return CAL_FAIL_TOO_FEW_POINTS;
     }

@@ -197,14 +197,7 @@ enum cal_reason cal_rotation_acc_solve_acc_offset(const struct cal_rotation_acc 
                                                   float field_ut, vec3f_t b, int max_iter,
                                                   struct cal_rotation_result *out, float *std_err_deg)
 {
-    out->r = mat3f_identity();
-    out->sin_dip = NAN;
-    out->dip_deg = NAN;
-    out->info_min = 0.0f;
-    out->info_max = 0.0f;
-    out->observed_axes = 0;
-    out->residual_rms = NAN;
-    out->angle_deg = 0.0f;
+    cal_rotation_result_reset(out);
     if (std_err_deg) {
         *std_err_deg = INFINITY;
     }

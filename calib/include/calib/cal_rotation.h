@@ -43,6 +43,10 @@ struct cal_rotation_result {
     float angle_deg;      /* size of the recovered rotation */
 };
 
+/* No rotation recovered: identity, unknown dip and residual, nothing observed (what both
+ * solvers report before they know better). */
+void cal_rotation_result_reset(struct cal_rotation_result *out);
+
 /* Recover R and the dip from n points: field m[i] corrected as b_i = W(m_i − h) (w NULL:
  * identity, h ignored; any units) and accelerometer acc[i] (any units, gravity-positive).
  * At most max_iter Gauss-Newton steps (<= 10 used). O(max_iter · n · 80) flops, stack
