@@ -72,6 +72,8 @@ class Session:
         self.stream = []        # continuous modes: thinned RAW rows
         self.result = None
         self.hint = None
+        self.acc_share = None   # SPACE_POINTS: $PMCL,CAL,ACC after an OK RESULT
+        self.terms = None       # PLANE_CIRCLE: $PMCL,CAL,TERMS after an OK RESULT
         self.refusals = []
         self.end_sent = False
 
@@ -155,6 +157,10 @@ class Session:
             self.result = device.parse_result(f)
         elif addr == "PMCL" and f[1] == "CAL" and f[2] == "HINT":
             self.hint = ",".join(f[3:])
+        elif addr == "PMCL" and f[1] == "CAL" and f[2] == "ACC":
+            self.acc_share = device.parse_acc_share(f)
+        elif addr == "PMCL" and f[1] == "CAL" and f[2] == "TERMS":
+            self.terms = device.parse_terms(f)
 
     def collecting(self):
         return self.result is None
@@ -255,13 +261,24 @@ class Session:
                     and self.new_attitude(self.attitude_now()) and self.level_enough()):
                 self.capture()
             self.show_status()
-        # A FAIL RESULT is followed by its HINT sentence.
+        # A FAIL RESULT is followed by its HINT sentence; an OK one of SPACE_POINTS by the
+        # accelerometer's share (CAL,ACC), of PLANE_CIRCLE by what the turn determined
+        # (CAL,TERMS).
         deadline = time.monotonic() + 1.0
-        while self.result.get("status") != "OK" and self.hint is None and time.monotonic() < deadline:
+        while not self.follow_up_arrived() and time.monotonic() < deadline:
             item = link.get(0.05)
             if item is not None:
                 self.on_sentence(item[1])
         return None
+
+    def follow_up_arrived(self):
+        if self.result.get("status") != "OK":
+            return self.hint is not None
+        if self.mode == "SPACE_POINTS":
+            return self.acc_share is not None
+        if self.mode == "PLANE_CIRCLE":
+            return self.terms is not None
+        return True
 
     def intro(self):
         m = self.mode
@@ -337,6 +354,10 @@ def run(args):
             return code
         res = sess.result
         screen.say(describe_result(res, sess.hint))
+        if sess.acc_share is not None:
+            screen.say("  " + device.describe_acc_share(sess.acc_share))
+        if sess.terms is not None:
+            screen.say("  " + device.describe_terms(sess.terms))
         saved = False
         if res.get("status") == "OK":
             if _ask_save(args, screen):

@@ -25,6 +25,56 @@ def parse_result(fields):
     return out
 
 
+def parse_acc_share(fields):
+    """['PMCL','CAL','ACC','OK',x,y,z,sigma] or [...,'NONE',why] -> dict: the accelerometer
+    offset (mg, sensor frame) the SPACE_POINTS solve estimated, or why it did not."""
+    vals = fields[3:]
+    if len(vals) >= 5 and vals[0] == "OK":
+        nums = [nmea.num(v) for v in vals[1:5]]
+        if None not in nums:
+            return {"status": "OK", "offset_sensor_mg": nums[:3], "sigma_mg": nums[3]}
+    if len(vals) >= 2 and vals[0] == "NONE":
+        return {"status": "NONE", "why": vals[1]}
+    return {"status": "UNREADABLE", "fields": vals}
+
+
+def parse_terms(fields):
+    """['PMCL','CAL','TERMS',hz,couplings,ROT|NOROT,tilt_rms,tilt_max] -> dict: what a
+    PLANE_CIRCLE turn determined (docs/protocol.md, CAL,TERMS)."""
+    vals = fields[3:]
+    if len(vals) >= 5:
+        couplings, rms, mx = nmea.num(vals[1]), nmea.num(vals[3]), nmea.num(vals[4])
+        if (vals[0] in ("FIT", "WMM", "ZERO") and vals[2] in ("ROT", "NOROT")
+                and None not in (couplings, rms, mx)):
+            return {"vertical_hard_iron": vals[0], "couplings": int(couplings),
+                    "rotation": vals[2], "tilt_rms_deg": rms, "tilt_max_deg": mx}
+    return {"vertical_hard_iron": "UNREADABLE", "fields": vals}
+
+
+def describe_acc_share(acc):
+    if acc.get("status") == "OK":
+        x, y, z = acc["offset_sensor_mg"]
+        return (f"accelerometer offset estimated on site: ({x:.3f}, {y:.3f}, {z:.3f}) mg, "
+                f"1σ {acc['sigma_mg']:.3f} mg (SAVE applies it)")
+    if acc.get("status") == "NONE":
+        return f"accelerometer offset not estimated: {acc['why']} (the factory values stay)"
+    return f"accelerometer offset: unreadable reply {acc.get('fields')}"
+
+
+_HZ = {"FIT": "determined by the turn's tilts", "WMM": "from the expected field (WMM)",
+       "ZERO": "not determined, kept at 0"}
+
+
+def describe_terms(t):
+    hz = t.get("vertical_hard_iron")
+    if hz not in _HZ:
+        return f"terms: unreadable reply {t.get('fields')}"
+    rot = ("determined" if t["rotation"] == "ROT" else "not seen (a level turn cannot see it)")
+    return (f"vertical hard iron {_HZ[hz]}; {t['couplings']} of 5 vertical soft-iron couplings "
+            f"determined; rotation about the vertical {rot}; tilt during the turn "
+            f"{t['tilt_rms_deg']:.1f}° RMS, {t['tilt_max_deg']:.1f}° max")
+
+
 def _must(reply, what):
     if reply is None:
         raise LinkError(f"the device did not answer {what} within 2 s "

@@ -224,6 +224,8 @@ def write(out_dir, sess, result, hint, saved, params, port_name):
         "mode": sess.mode,
         "result": result,
         "hint": hint,
+        "acc_share": sess.acc_share,
+        "terms": sess.terms,
         "saved": saved,
         "parameters": params,
         "parameters_before": getattr(sess, "params_before", {}),
@@ -233,6 +235,13 @@ def write(out_dir, sess, result, hint, saved, params, port_name):
     }
     with open(os.path.join(out_dir, "result.json"), "w") as f:
         json.dump(doc, f, indent=2)
+    follow_up = ""
+    if sess.acc_share is not None:
+        follow_up += (f"<table><caption>Accelerometer's share (CAL,ACC)</caption>"
+                      f"{_rows(sess.acc_share)}</table>")
+    if sess.terms is not None:
+        follow_up += (f"<table><caption>What the turn determined (CAL,TERMS)</caption>"
+                      f"{_rows(sess.terms)}</table>")
     ok = result.get("status") == "OK"
     verdict = ("OK" if ok else f"FAIL: {result.get('reason')}")
     verdict_html = f'<div class="verdict {"ok" if ok else "fail"}">{html.escape(verdict)}</div>'
@@ -280,6 +289,7 @@ img {{ max-width: 100%; display: block; }} .note {{ color: #555; font-size: 13px
 {saved_html}
 <h2>Result figures</h2>
 <table><caption>RESULT from the device</caption>{_rows(result)}</table>
+{follow_up}
 <table><caption>Parameters (GET,CAL / INFO)</caption>{_rows(flat_params)}</table>
 <table><caption>Cross-check</caption>{cross}</table>
 {figs}
