@@ -42,13 +42,13 @@ int main(int argc, char **argv)
            (double)res.quality.heading_error_deg);
 
     /* The same points through the moments: static rotation moments, the solve. */
-    static struct cal_rotation_acc rot;
-    cal_rotation_acc_init_static(&rot, 0.0f);
+    static struct cal_rotation_acc_static rot;
+    cal_rotation_acc_static_init(&rot, 0.0f);
     for (int i = 0; i < sc.buf.n; i++) {
-        cal_rotation_acc_add(&rot, sc.buf.mag_ut[i], sc.buf.acc_g[i]);
+        cal_rotation_acc_static_add(&rot, sc.buf.mag_ut[i], sc.buf.acc_g[i]);
     }
     for (int i = 0; i < reps; i++) {
-        r = cal_space_solve_moments(&sc.acc, &rot, &opt, 100.0f, &res);
+        r = cal_space_solve_moments(&sc.acc, &rot.h, &opt, 100.0f, &res);
     }
     printf("space from moments: %s, M %.3f uT, rms %.4f uT, heading err %.3f deg\n", cal_reason_name(r),
            (double)res.quality.field_ut, (double)res.quality.residual_rms_ut,

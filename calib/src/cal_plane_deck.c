@@ -75,8 +75,8 @@ static void dip_block(const struct cal_plane_deck_problem *p, const float *t, fl
     mat3f_t w;
     vec3f_t h;
     unpack(p, t, &w, &h);
-    const float sd = p->dip->scale_ut;
-    vec3f_t k = mat3f_mul_vec(&w, vec3f_sub(p->dip->centre_ut, h));
+    const float sd = p->dip->h.scale_ut;
+    vec3f_t k = mat3f_mul_vec(&w, vec3f_sub(p->dip->h.centre_ut, h));
     float c[N_DIP];
     for (int j = 0; j < 3; j++) {
         for (int i = 0; i < 3; i++) {
@@ -105,7 +105,7 @@ static void block_rms(const struct cal_plane_deck_problem *p, const float *t, fl
     mag_block(p, t, rm);
     dip_block(p, t, rd);
     *rms_mag = sqrtf(sumsq(rm, N_MAG) / (float)p->mag->count);
-    *rms_dip = sqrtf(sumsq(rd, N_DIP) / (float)(p->dip->count > 1 ? p->dip->count - 1 : 1));
+    *rms_dip = sqrtf(sumsq(rd, N_DIP) / (float)(p->dip->h.count > 1 ? p->dip->h.count - 1 : 1));
 }
 
 /* One block's rows (0: magnitude, 1: dip) at θ, weighted, folded into tri: Jacobian by
@@ -401,7 +401,7 @@ enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct
     info->hz_std_ut = INFINITY;
     info->dip_rms = NAN;
     info->heading_sigma_deg = NAN;
-    if (mag->count < 2 * NP || dip->count < 2 * NP || n < 5 || n > CAL_POINT_BUFFER_MAX) {
+    if (mag->count < 2 * NP || dip->h.count < 2 * NP || n < 5 || n > CAL_POINT_BUFFER_MAX) {
         return work_fail(w, CAL_FAIL_TOO_FEW_POINTS);
     }
     if (!(tilt_rms_deg >= CAL_DECK_MIN_TILT_RMS_DEG)) {

@@ -11,22 +11,64 @@
 #define N_TERMS CAL_ROTATION_ACC_TERMS_STATIC /* the most columns */
 #define MAX_ITER 10
 
+/* The triangle and means of either form, from its head (the first member of both). */
+static float *tri_of(struct cal_rotation_acc_head *h)
+{
+    return h->static_points ? ((struct cal_rotation_acc_static *)(void *)h)->r : ((struct cal_rotation_acc *)(void *)h)->r;
+}
+
+static float *mean_of(struct cal_rotation_acc_head *h)
+{
+    return h->static_points ? ((struct cal_rotation_acc_static *)(void *)h)->mean
+                            : ((struct cal_rotation_acc *)(void *)h)->mean;
+}
+
+static const float *ctri_of(const struct cal_rotation_acc_head *h)
+{
+    return h->static_points ? ((const struct cal_rotation_acc_static *)(const void *)h)->r
+                            : ((const struct cal_rotation_acc *)(const void *)h)->r;
+}
+
+static const float *cmean_of(const struct cal_rotation_acc_head *h)
+{
+    return h->static_points ? ((const struct cal_rotation_acc_static *)(const void *)h)->mean
+                            : ((const struct cal_rotation_acc *)(const void *)h)->mean;
+}
+
+static void head_init(struct cal_rotation_acc_head *h, float field_scale_ut)
+{
+    h->scale_ut = (field_scale_ut > 1.0f && field_scale_ut < ELLIPSOID_MAX_SAMPLE_UT) ? field_scale_ut
+                                                                                     : ELLIPSOID_DEFAULT_SCALE_UT;
+}
+
 void cal_rotation_acc_init(struct cal_rotation_acc *acc, float field_scale_ut)
 {
     memset(acc, 0, sizeof *acc);
-    acc->scale_ut = (field_scale_ut > 1.0f && field_scale_ut < ELLIPSOID_MAX_SAMPLE_UT) ? field_scale_ut
-                                                                                       : ELLIPSOID_DEFAULT_SCALE_UT;
-    acc->terms = CAL_ROTATION_ACC_TERMS;
+    head_init(&acc->h, field_scale_ut);
+    acc->h.terms = CAL_ROTATION_ACC_TERMS;
 }
 
-void cal_rotation_acc_init_static(struct cal_rotation_acc *acc, float field_scale_ut)
+void cal_rotation_acc_static_init(struct cal_rotation_acc_static *acc, float field_scale_ut)
 {
-    cal_rotation_acc_init(acc, field_scale_ut);
-    acc->terms = CAL_ROTATION_ACC_TERMS_STATIC;
-    acc->static_points = 1;
+    memset(acc, 0, sizeof *acc);
+    head_init(&acc->h, field_scale_ut);
+    acc->h.terms = CAL_ROTATION_ACC_TERMS_STATIC;
+    acc->h.static_points = 1;
 }
+
+static enum cal_reason add(struct cal_rotation_acc_head *acc, vec3f_t mag_ut, vec3f_t acc_g);
 
 enum cal_reason cal_rotation_acc_add(struct cal_rotation_acc *acc, vec3f_t mag_ut, vec3f_t acc_g)
+{
+    return add(&acc->h, mag_ut, acc_g);
+}
+
+enum cal_reason cal_rotation_acc_static_add(struct cal_rotation_acc_static *acc, vec3f_t mag_ut, vec3f_t acc_g)
+{
+    return add(&acc->h, mag_ut, acc_g);
+}
+
+static enum cal_reason add(struct cal_rotation_acc_head *acc, vec3f_t mag_ut, vec3f_t acc_g)
 {
     float na = vec3f_is_finite(acc_g) ? vec3f_norm(acc_g) : 0.0f;
     if (!vec3f_is_finite(mag_ut) || !(vec3f_norm(mag_ut) < ELLIPSOID_MAX_SAMPLE_UT) || !(na > 0.0f) ||
@@ -61,13 +103,14 @@ enum cal_reason cal_rotation_acc_add(struct cal_rotation_acc *acc, vec3f_t mag_u
     float n = (float)acc->count;
     float row[N_TERMS];
     float f = sqrtf((n - 1.0f) / n);
+    float *mean = mean_of(acc);
     for (int t = 0; t < nt; t++) {
-        float d = z[t] - acc->mean[t];
+        float d = z[t] - mean[t];
         row[t] = f * d;
-        acc->mean[t] += d / n;
+        mean[t] += d / n;
     }
     if (acc->count > 1) {
-        linalg_qr_add_row(acc->r, nt, row);
+        linalg_qr_add_row(tri_of(acc), nt, row);
     }
     float dev = na - 1.0f;
     acc->dev_sum += dev;
@@ -89,16 +132,16 @@ enum cal_reason cal_rotation_acc_add(struct cal_rotation_acc *acc, vec3f_t mag_u
  * −(s0/M)·(XW)ᵀb; without them (continuous accumulators) b is zero. With sin_dip finite
  * (static accumulators), the radial term −sin(dip)·ρ² /2 is added on the u and quadratic
  * columns (its constant part is removed by the centring). */
-static float coefficients_radial(const struct cal_rotation_acc *acc, const mat3f_t *x, const mat3f_t *w, vec3f_t h,
+static float coefficients_radial(const struct cal_rotation_acc_head *acc, const mat3f_t *x, const mat3f_t *w, vec3f_t h,
                                  float field_ut, vec3f_t b, float sin_dip, float *coef);
 
-static float coefficients(const struct cal_rotation_acc *acc, const mat3f_t *x, const mat3f_t *w, vec3f_t h,
+static float coefficients(const struct cal_rotation_acc_head *acc, const mat3f_t *x, const mat3f_t *w, vec3f_t h,
                           float field_ut, vec3f_t b, float *coef)
 {
     return coefficients_radial(acc, x, w, h, field_ut, b, NAN, coef);
 }
 
-static float coefficients_radial(const struct cal_rotation_acc *acc, const mat3f_t *x, const mat3f_t *w, vec3f_t h,
+static float coefficients_radial(const struct cal_rotation_acc_head *acc, const mat3f_t *x, const mat3f_t *w, vec3f_t h,
                                  float field_ut, vec3f_t b, float sin_dip, float *coef)
 {
     mat3f_t xw = mat3f_mul(x, w);
@@ -135,15 +178,24 @@ static float coefficients_radial(const struct cal_rotation_acc *acc, const mat3f
     return -vec3f_dot(b, k) / field_ut;
 }
 
-/* T·coef (T the packed upper triangle of nt columns; out[nt..] zero). */
+/* T·coef (T the packed upper triangle of nt columns; out[nt..] zero). Row by row through
+ * the packed layout (row i holds columns i..nt−1 in a run): the sums are the same, in the
+ * same order, as indexing each entry, for half the instructions. */
 static void tri_mul(const float *r, int nt, const float *coef, float *out)
 {
-    for (int i = 0; i < N_TERMS; i++) {
+    const float *row = r;
+    for (int i = 0; i < nt; i++) {
+        const int len = nt - i;
+        const float *c = coef + i;
         float s = 0.0f;
-        for (int j = i; j < nt && i < nt; j++) {
-            s += r[linalg_tri_index(nt, i, j)] * coef[j];
+        for (int j = 0; j < len; j++) {
+            s += row[j] * c[j];
         }
         out[i] = s;
+        row += len;
+    }
+    for (int i = nt; i < N_TERMS; i++) {
+        out[i] = 0.0f;
     }
 }
 
@@ -158,13 +210,14 @@ static float dotn(const float *a, const float *b, int nt)
 
 /* Residual vector e = T·w(R) and Jacobian columns T·w(R·[e_k]×); 3×3 normal matrix of
  * the angles normalised by n·cos², its gradient, and Σ r². */
-static float normal_equations(const struct cal_rotation_acc *acc, const mat3f_t *rot, const mat3f_t *w, vec3f_t h,
+static float normal_equations(const struct cal_rotation_acc_head *acc, const mat3f_t *rot, const mat3f_t *w, vec3f_t h,
                               float field_ut, vec3f_t b, float sin_dip, float norm, float *nm, float *grad)
 {
     const int nt = acc->terms;
     float coef[N_TERMS], e[N_TERMS], jc[3][N_TERMS];
     (void)coefficients_radial(acc, rot, w, h, field_ut, b, sin_dip, coef);
-    tri_mul(acc->r, nt, coef, e);
+    const float *r = ctri_of(acc);
+    tri_mul(r, nt, coef, e);
     for (int k = 0; k < 3; k++) {
         mat3f_t gk = {{{0}}};
         /* [e_k]×: the derivative of R·exp([δ]×) along δ_k at δ = 0 is R·[e_k]×. */
@@ -174,12 +227,14 @@ static float normal_equations(const struct cal_rotation_acc *acc, const mat3f_t 
         mat3f_t rg = mat3f_mul(rot, &gk);
         float ck[N_TERMS];
         (void)coefficients(acc, &rg, w, h, field_ut, b, ck);
-        tri_mul(acc->r, nt, ck, jc[k]);
+        tri_mul(r, nt, ck, jc[k]);
     }
     for (int a = 0; a < 3; a++) {
         grad[a] = dotn(jc[a], e, nt) / norm;
-        for (int c = 0; c < 3; c++) {
+        for (int c = a; c < 3; c++) {
+            /* symmetric: the same products summed in the same order either way round */
             nm[3 * a + c] = dotn(jc[a], jc[c], nt) / norm;
+            nm[3 * c + a] = nm[3 * a + c];
         }
     }
     return dotn(e, e, nt);
@@ -189,11 +244,11 @@ enum cal_reason cal_rotation_acc_solve(const struct cal_rotation_acc *acc, const
                                        float field_ut, int max_iter, struct cal_rotation_result *out,
                                        float *std_err_deg)
 {
-    return cal_rotation_acc_solve_acc_offset(acc, w, h, field_ut, vec3f(0.0f, 0.0f, 0.0f), max_iter, out,
+    return cal_rotation_acc_solve_acc_offset(&acc->h, w, h, field_ut, vec3f(0.0f, 0.0f, 0.0f), max_iter, out,
                                              std_err_deg);
 }
 
-enum cal_reason cal_rotation_acc_solve_acc_offset(const struct cal_rotation_acc *acc, const mat3f_t *w, vec3f_t h,
+enum cal_reason cal_rotation_acc_solve_acc_offset(const struct cal_rotation_acc_head *acc, const mat3f_t *w, vec3f_t h,
                                                   float field_ut, vec3f_t b, int max_iter,
                                                   struct cal_rotation_result *out, float *std_err_deg)
 {
@@ -214,7 +269,7 @@ enum cal_reason cal_rotation_acc_solve_acc_offset(const struct cal_rotation_acc 
     }
     mat3f_t rot = mat3f_identity();
     float coef[N_TERMS];
-    float s = coefficients(acc, &rot, w, h, field_ut, b, coef) + dotn(coef, acc->mean, nt);
+    float s = coefficients(acc, &rot, w, h, field_ut, b, coef) + dotn(coef, cmean_of(acc), nt);
     float cos2 = fmaxf(1.0f - s * s, 1e-4f);
     float n = (float)acc->count;
     float nm[9], grad[3], vec[9], eig[3];
@@ -237,7 +292,7 @@ enum cal_reason cal_rotation_acc_solve_acc_offset(const struct cal_rotation_acc 
         }
         mat3f_t dr = cal_rotation_from_vector(delta);
         rot = mat3f_mul(&rot, &dr);
-        s = coefficients(acc, &rot, w, h, field_ut, b, coef) + dotn(coef, acc->mean, nt);
+        s = coefficients(acc, &rot, w, h, field_ut, b, coef) + dotn(coef, cmean_of(acc), nt);
         cos2 = fmaxf(1.0f - s * s, 1e-4f);
         if (vec3f_norm(delta) < 1e-7f) {
             break;

@@ -43,7 +43,7 @@ static enum cal_reason fit_refine(const struct ellipsoid_acc *acc, float expecte
 }
 
 enum cal_reason cal_space_moments_stage_begin(struct cal_space_moments_work *w, const struct ellipsoid_acc *acc,
-                                              const struct cal_rotation_acc *rot,
+                                              const struct cal_rotation_acc_head *rot,
                                               const struct cal_space_options *opt, float coverage_pct,
                                               struct cal_result *out)
 {
@@ -125,7 +125,7 @@ void cal_space_moments_stage_rotation(struct cal_space_moments_work *w)
 {
     /* Rotation from the g⊗m moments (gravity less the on-site accelerometer offset). */
     struct cal_quality *q = &w->out->quality;
-    const struct cal_rotation_acc *rot_acc = w->rot_acc;
+    const struct cal_rotation_acc_head *rot_acc = w->rot_acc;
     const struct ellipsoid_solution *sol = &w->sol;
     if (rot_acc != NULL) {
         vec3f_t b = rot_acc->static_points ? w->opt->acc_offset_g : vec3f(0.0f, 0.0f, 0.0f);
@@ -233,7 +233,7 @@ enum cal_reason cal_space_moments_stage_finish(struct cal_space_moments_work *w)
     return CAL_OK;
 }
 
-enum cal_reason cal_space_solve_moments(const struct ellipsoid_acc *acc, const struct cal_rotation_acc *rot_acc,
+enum cal_reason cal_space_solve_moments(const struct ellipsoid_acc *acc, const struct cal_rotation_acc_head *rot_acc,
                                         const struct cal_space_options *opt, float coverage_pct,
                                         struct cal_result *out)
 {

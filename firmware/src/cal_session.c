@@ -19,11 +19,7 @@ void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expec
     s->expected_field_ut = (expected_field_ut > 0.0f) ? expected_field_ut : 0.0f;
     s->expected_dip_deg = expected_dip_deg;
     ellipsoid_acc_init(&s->acc, s->expected_field_ut);
-    if (mode == ONSITE_SPACE_POINTS) {
-        cal_rotation_acc_init_static(&s->rot_acc, s->expected_field_ut);
-    } else {
-        cal_rotation_acc_init(&s->rot_acc, s->expected_field_ut); /* rotation, rolling deck */
-    }
+    cal_rotation_acc_init(&s->rot_acc, s->expected_field_ut); /* rotation, rolling deck */
     if (mode == ONSITE_PLANE_CIRCLE || mode == ONSITE_PLANE_POINTS) {
         ellipse_acc_init(&s->plane_acc, s->expected_field_ut);
         cal_circle_tracker_init(&s->tracker);
@@ -34,9 +30,11 @@ void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expec
             cal_point_buffer_init(&s->points.carrier);
         }
     } else {
-        cal_acc_offset_init(&s->acc_offset_acc);
-        s->acc_offset.status = CAL_ACC_OFFSET_TOO_FEW;
         cal_direction_cells_init(&s->cells);
+        if (mode == ONSITE_SPACE_POINTS) {
+            cal_space_points_init(&s->space_points);
+            s->acc_offset.status = CAL_ACC_OFFSET_TOO_FEW;
+        }
     }
     cal_quality_reset(&s->result.quality);
     s->next_progress_us = now_us + CAL_PROGRESS_PERIOD_US;
@@ -55,10 +53,14 @@ void cal_session_close(struct cal_session *s)
 
 static int is_plane_mode(enum onsite_mode m) { return m == ONSITE_PLANE_CIRCLE || m == ONSITE_PLANE_POINTS; }
 
-/* Points taken so far: plane modes keep them, space modes count them in the accumulator. */
+/* Points taken so far: point modes keep them, SPACE_ROTATION counts its samples in the
+ * ellipsoid accumulator. */
 static int points_taken(const struct cal_session *s)
 {
-    return is_plane_mode(s->mode) ? s->points.carrier.n : s->acc.count;
+    if (is_plane_mode(s->mode)) {
+        return s->points.carrier.n;
+    }
+    return (s->mode == ONSITE_SPACE_POINTS) ? s->space_points.n : s->acc.count;
 }
 
 static int is_point_mode(enum onsite_mode m) { return m == ONSITE_SPACE_POINTS || m == ONSITE_PLANE_POINTS; }
@@ -66,7 +68,8 @@ static int is_point_mode(enum onsite_mode m) { return m == ONSITE_SPACE_POINTS |
 int cal_session_point(struct cal_session *s, int has_ref, float ref_heading_deg, uint64_t now_us)
 {
     if (s->state != CAL_SESSION_COLLECTING || !is_point_mode(s->mode) || s->capture.active ||
-        (is_plane_mode(s->mode) && s->points.carrier.n >= CAL_POINT_BUFFER_MAX)) {
+        (is_plane_mode(s->mode) && s->points.carrier.n >= CAL_POINT_BUFFER_MAX) ||
+        (s->mode == ONSITE_SPACE_POINTS && s->space_points.n >= CAL_SPACE_POINTS_MAX)) {
         return CAL_FAIL_INVALID_INPUT;
     }
     memset(&s->capture, 0, sizeof s->capture);
@@ -148,12 +151,11 @@ static enum cal_event finish_capture(struct cal_session *s, const struct compass
         }
         s->ref_heading_deg[s->points.carrier.n - 1] = c->has_ref ? c->ref_heading_deg : NAN;
     } else {
-        /* SPACE_POINTS: the point goes into the moments and is not kept. */
-        if (ellipsoid_acc_add(&s->acc, c->mean_mag_sensor_ut) != CAL_OK) {
+        /* SPACE_POINTS: the point is kept (at most CAL_SPACE_POINTS_MAX); END folds the
+         * points into the moments. */
+        if (cal_space_points_append(&s->space_points, c->mean_mag_sensor_ut, c->mean_acc_sensor_g) != 0) {
             return CAL_EVENT_POINT_INVALID;
         }
-        (void)cal_rotation_acc_add(&s->rot_acc, c->mean_mag_sensor_ut, c->mean_acc_sensor_g);
-        (void)cal_acc_offset_add(&s->acc_offset_acc, c->mean_acc_sensor_g);
         cal_direction_cells_add(&s->cells, c->mean_mag_sensor_ut, 0.0f);
         s->point_acc_var_sum_g2 += (c->m2_acc_sensor.x + c->m2_acc_sensor.y + c->m2_acc_sensor.z) /
                                    (3.0f * (float)(c->n - 1) * (float)c->n);

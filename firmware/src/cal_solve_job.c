@@ -9,6 +9,7 @@
 
 enum stage {
     STAGE_NONE = 0,
+    STAGE_SPACE_POINTS_FOLD,  /* SPACE_POINTS: its points into the moments, a few per step */
     STAGE_SPACE_BEGIN,      /* options, the accelerometer's offset, input checks */
     STAGE_FULL,             /* 10-term algebraic fit */
     STAGE_FULL_REFINE,      /* its refinement on the moments */
@@ -35,8 +36,27 @@ void cal_solve_job_start(struct cal_session *s)
 {
     s->capture.active = 0;
     s->state = CAL_SESSION_SOLVING;
-    s->job.stage = (s->mode == ONSITE_SPACE_POINTS || s->mode == ONSITE_SPACE_ROTATION) ? STAGE_SPACE_BEGIN
-                                                                                      : STAGE_PLANE;
+    s->job.index = 0;
+    if (s->mode == ONSITE_SPACE_POINTS) {
+        s->job.stage = STAGE_SPACE_POINTS_FOLD;
+    } else {
+        s->job.stage = (s->mode == ONSITE_SPACE_ROTATION) ? STAGE_SPACE_BEGIN : STAGE_PLANE;
+    }
+}
+
+/* SPACE_POINTS keeps its points while collecting; the solve's moments are made here, in
+ * the order the points were taken (the same moments as when they were folded per POINT). */
+static int fold_points(struct cal_session *s)
+{
+    struct cal_solve_job *j = &s->job;
+    if (j->index == 0) {
+        ellipsoid_acc_init(&s->acc, s->expected_field_ut);
+        cal_rotation_acc_static_init(&s->rot_static, s->expected_field_ut);
+    }
+    int to = j->index + CAL_SOLVE_FOLD_POINTS_PER_STEP;
+    cal_space_points_fold(&s->space_points, j->index, to, &s->acc, &s->rot_static);
+    j->index = to;
+    return to < s->space_points.n;
 }
 
 /* The space solve's options; SPACE_POINTS first takes the accelerometer's share: its offset
@@ -51,7 +71,9 @@ static void space_options(struct cal_session *s)
     const int n = s->acc.count;
     if (s->mode == ONSITE_SPACE_POINTS && n > 0) {
         opt->point_noise_ut = sqrtf(s->point_var_sum_ut2 / (float)n);
-        cal_acc_offset_solve(&s->acc_offset_acc, sqrtf(s->point_acc_var_sum_g2 / (float)n), &s->acc_offset);
+        struct cal_acc_offset_acc gravity;
+        cal_space_points_acc_offset_moments(&s->space_points, &gravity);
+        cal_acc_offset_solve(&gravity, sqrtf(s->point_acc_var_sum_g2 / (float)n), &s->acc_offset);
         if (s->acc_offset.status == CAL_ACC_OFFSET_ESTIMATED) {
             opt->acc_offset_g = s->acc_offset.offset_g;
             opt->acc_offset_std_err_g = s->acc_offset.std_err_g;
@@ -72,10 +94,13 @@ static int step(struct cal_session *s, const struct compass_model *model)
     struct cal_space_moments_work *w = &j->space;
     enum cal_reason r;
     switch (j->stage) {
+    case STAGE_SPACE_POINTS_FOLD:
+        return fold_points(s) ? STAGE_SPACE_POINTS_FOLD : STAGE_SPACE_BEGIN;
     case STAGE_SPACE_BEGIN:
         space_options(s);
-        r = cal_space_moments_stage_begin(w, &s->acc, &s->rot_acc, &j->opt, cal_direction_cells_pct(&s->cells),
-                                          &s->result);
+        r = cal_space_moments_stage_begin(w, &s->acc,
+                                          (s->mode == ONSITE_SPACE_POINTS) ? &s->rot_static.h : &s->rot_acc.h,
+                                          &j->opt, cal_direction_cells_pct(&s->cells), &s->result);
         return (r == CAL_OK) ? STAGE_FULL : solved(s, r);
     case STAGE_FULL:
         cal_space_moments_stage_full(w);

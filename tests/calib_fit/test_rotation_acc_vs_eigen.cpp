@@ -176,8 +176,8 @@ void test_too_few_and_invalid(void **state)
     assert_int_equal(cal_rotation_acc_add(&acc, vec3f(NAN, 0, 0), vec3f(0, 0, 1)), CAL_FAIL_INVALID_INPUT);
     assert_int_equal(cal_rotation_acc_add(&acc, vec3f(20, 0, 40), vec3f(0, 0, 0)), CAL_FAIL_INVALID_INPUT);
     assert_int_equal(cal_rotation_acc_add(&acc, vec3f(20, 0, 40), vec3f(0, 0, 1.2f)), CAL_OK);   // a jolt: skipped
-    assert_int_equal(acc.count, 0);
-    assert_int_equal(acc.skipped, 1);
+    assert_int_equal(acc.h.count, 0);
+    assert_int_equal(acc.h.skipped, 1);
     mat3f_t w = mat3f_identity();
     struct cal_rotation_result rr;
     assert_int_equal(cal_rotation_acc_solve(&acc, &w, vec3f(0, 0, 0), 50.0f, 8, &rr, nullptr),

@@ -61,10 +61,10 @@ static void one_case_given(unsigned long long seed, double noise_ut, int with_of
         }
     }
     struct ellipsoid_acc acc;
-    struct cal_rotation_acc rot;
+    struct cal_rotation_acc_static rot;
     struct cal_acc_offset_acc acc_off;
     ellipsoid_acc_init(&acc, (float)d.field_ut);
-    cal_rotation_acc_init_static(&rot, (float)d.field_ut);
+    cal_rotation_acc_static_init(&rot, (float)d.field_ut);
     cal_acc_offset_init(&acc_off);
     vec3f_t pts[24], acc_pts[24];
     for (int i = 0; i < 24; i++) {
@@ -76,7 +76,7 @@ static void one_case_given(unsigned long long seed, double noise_ut, int with_of
         pts[i] = vf(m1);
         acc_pts[i] = vf(a);
         assert_int_equal(ellipsoid_acc_add(&acc, vf(m1)), CAL_OK);
-        assert_int_equal(cal_rotation_acc_add(&rot, vf(m1), vf(a)), CAL_OK);
+        assert_int_equal(cal_rotation_acc_static_add(&rot, vf(m1), vf(a)), CAL_OK);
         assert_int_equal(cal_acc_offset_add(&acc_off, vf(a)), 0);
     }
     struct cal_acc_offset_result ao;
@@ -90,7 +90,7 @@ static void one_case_given(unsigned long long seed, double noise_ut, int with_of
         opt.acc_offset_std_err_g = ao.std_err_g;
     }
     struct cal_result res;
-    assert_int_equal(cal_space_solve_moments(&acc, &rot, &opt, 100.0f, &res), CAL_OK);
+    assert_int_equal(cal_space_solve_moments(&acc, &rot.h, &opt, 100.0f, &res), CAL_OK);
     const float bo[3] = {ao.offset_g.x, ao.offset_g.y, ao.offset_g.z};
     for (int k = 0; k < 3; k++) {
         w->worst_offset_g = fmax(w->worst_offset_g, fabs(bo[k] - off[k]));

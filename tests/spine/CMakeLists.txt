@@ -40,3 +40,6 @@ target_link_libraries(test_cal_solve_job_deck PRIVATE compass_test_support)
 # Issue 10 part 5: the on-site accelerometer offset (estimate, correction stage, record v2).
 compass_firmware_test(test_onsite_acc_offset test_onsite_acc_offset.c)
 target_link_libraries(test_onsite_acc_offset PRIVATE compass_test_support)
+# Issue 10 part 3: the space modes' session memory, SPACE_POINTS' kept points.
+compass_firmware_test(test_cal_space_points test_cal_space_points.c)
+target_link_libraries(test_cal_space_points PRIVATE compass_test_support)

@@ -72,7 +72,7 @@ static void test_steps_equal_one_go(void **state)
     opt.min_points = CAL_ROTATION_SAMPLES_MIN;
     struct cal_result want;
     memset(&want, 0, sizeof want);
-    enum cal_reason why = cal_space_solve_moments(&copy.acc, &copy.rot_acc, &opt,
+    enum cal_reason why = cal_space_solve_moments(&copy.acc, &copy.rot_acc.h, &opt,
                                                   cal_direction_cells_pct(&copy.cells), &want);
     assert_int_equal(why, CAL_OK);
 

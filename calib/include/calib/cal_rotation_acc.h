@@ -33,15 +33,17 @@
  * in u (ellipsoid_moments.h). Without it the radial noise enters × sin(dip), tan²(dip)
  * times the tangential noise's share at high dip (a few points cannot average it). */
 #define CAL_ROTATION_ACC_TERMS_STATIC 21
-#define CAL_ROTATION_ACC_PACKED (CAL_ROTATION_ACC_TERMS_STATIC * (CAL_ROTATION_ACC_TERMS_STATIC + 1) / 2)
+#define CAL_ROTATION_ACC_PACKED (CAL_ROTATION_ACC_TERMS * (CAL_ROTATION_ACC_TERMS + 1) / 2)
+#define CAL_ROTATION_ACC_STATIC_PACKED \
+    (CAL_ROTATION_ACC_TERMS_STATIC * (CAL_ROTATION_ACC_TERMS_STATIC + 1) / 2)
 /* A sample with ||a| − 1 g| beyond this is a jolt, not gravity. */
 #define CAL_ROTATION_ACC_GATE_G 0.05f
 /* Batch length for the long-run variance (1 s at 50 Hz). */
 #define CAL_ROTATION_ACC_BATCH 50
 
-struct cal_rotation_acc {
-    float r[CAL_ROTATION_ACC_PACKED]; /* packed triangle (terms columns), RᵀR = scatter of z */
-    float mean[CAL_ROTATION_ACC_TERMS_STATIC];
+/* What both forms keep besides their triangle and means (the first member of each, so
+ * that the solve can take either through a pointer to it). */
+struct cal_rotation_acc_head {
     int terms;                       /* 12, or 21 for static points */
     int static_points;               /* 1: a is a static mean, used as it is (not normalised) */
     vec3f_t centre_ut;               /* c0: the first sample unless set */
@@ -61,17 +63,34 @@ struct cal_rotation_acc {
     float batch_mean_sum, batch_mean_sq;
 };
 
+/* The continuous form (SPACE_ROTATION, the rolling deck): 12 columns, 416 B on ARM. */
+struct cal_rotation_acc {
+    struct cal_rotation_acc_head h;
+    float r[CAL_ROTATION_ACC_PACKED]; /* packed triangle, RᵀR = scatter of z */
+    float mean[CAL_ROTATION_ACC_TERMS];
+};
+
+/* The static form (SPACE_POINTS): 21 columns, 1 020 B on ARM. Only the solve needs it: the
+ * session keeps the points (at most CAL_SPACE_POINTS_MAX) and folds them in at END. */
+struct cal_rotation_acc_static {
+    struct cal_rotation_acc_head h;
+    float r[CAL_ROTATION_ACC_STATIC_PACKED];
+    float mean[CAL_ROTATION_ACC_TERMS_STATIC];
+};
+
 /* Empty accumulator; field_scale_ut <= 0: ELLIPSOID_DEFAULT_SCALE_UT. O(1). */
 void cal_rotation_acc_init(struct cal_rotation_acc *acc, float field_scale_ut);
 
 /* Empty accumulator for static points (SPACE_POINTS means: one sample per point): gravity
  * is not normalised (a static mean is 1 g long, after the offset), and u is carried so
  * that cal_rotation_acc_solve_acc_offset can remove an accelerometer offset. O(1). */
-void cal_rotation_acc_init_static(struct cal_rotation_acc *acc, float field_scale_ut);
+void cal_rotation_acc_static_init(struct cal_rotation_acc_static *acc, float field_scale_ut);
 /* Fold one sample (factory-corrected mag µT, accelerometer g, same instant). O(12²)
  * flops, 12 square roots. Returns CAL_OK (folded or skipped by the gate), or
  * CAL_FAIL_INVALID_INPUT (non-finite or zero vector; unchanged). */
 enum cal_reason cal_rotation_acc_add(struct cal_rotation_acc *acc, vec3f_t mag_ut, vec3f_t acc_g);
+/* The same for the static form: O(21²) flops, 21 square roots. */
+enum cal_reason cal_rotation_acc_static_add(struct cal_rotation_acc_static *acc, vec3f_t mag_ut, vec3f_t acc_g);
 
 /* The rotation R (and dip) for the ellipsoid solution (w, h, field_ut) from the
  * accumulated moments: Gauss-Newton on the three small angles, stepping only along
@@ -85,10 +104,11 @@ enum cal_reason cal_rotation_acc_solve(const struct cal_rotation_acc *acc, const
                                        float field_ut, int max_iter, struct cal_rotation_result *out,
                                        float *std_err_deg);
 
-/* The same with gravity a − acc_offset_g (static accumulators only; a continuous one
- * requires a zero offset: INVALID_INPUT otherwise). The standard error carries the
- * residual's degrees of freedom (n/(n − 4): 4 unknowns). */
-enum cal_reason cal_rotation_acc_solve_acc_offset(const struct cal_rotation_acc *acc, const mat3f_t *w, vec3f_t h,
+/* The same for either form, through its head (&acc.h of a struct cal_rotation_acc or
+ * cal_rotation_acc_static), with gravity a − acc_offset_g (static accumulators only; a
+ * continuous one requires a zero offset: INVALID_INPUT otherwise). The standard error
+ * carries the residual's degrees of freedom (n/(n − 4): 4 unknowns). */
+enum cal_reason cal_rotation_acc_solve_acc_offset(const struct cal_rotation_acc_head *acc, const mat3f_t *w, vec3f_t h,
                                                   float field_ut, vec3f_t acc_offset_g, int max_iter,
                                                   struct cal_rotation_result *out, float *std_err_deg);
 #endif /* CALIB_CAL_ROTATION_ACC_H */

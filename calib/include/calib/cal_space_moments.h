@@ -25,12 +25,13 @@
 /* opt as for cal_space_solve: expected field, tolerances, min_points, recover_rotation,
  * refine_iterations, point_noise_ut, max_predicted_error_deg, acc_offset_g (static
  * accumulators only) and its error; rotation_mag_ut/acc_g and rotation_acc are ignored (rot
- * is the rotation's accumulator; NULL: no rotation step). coverage_pct: the caller's
+ * is the rotation's accumulator, either form through its head: &acc.h; NULL: no rotation
+ * step). coverage_pct: the caller's
  * figure, copied to the quality. Same reasons as cal_space_solve; a rotation that cannot be
  * solved, or whose dip residual RMS exceeds CAL_ROTATION_MAX_RESIDUAL or standard error
  * CAL_ROTATION_MAX_STD_ERR_DEG, is left out (NOROT). quality.points_refined = 0.
  * Stack < 2 KB; O(refine_iterations · 10³) flops, independent of the sample count. */
-enum cal_reason cal_space_solve_moments(const struct ellipsoid_acc *acc, const struct cal_rotation_acc *rot,
+enum cal_reason cal_space_solve_moments(const struct ellipsoid_acc *acc, const struct cal_rotation_acc_head *rot,
                                         const struct cal_space_options *opt, float coverage_pct,
                                         struct cal_result *out);
 
@@ -50,7 +51,7 @@ enum cal_reason cal_space_solve_moments(const struct ellipsoid_acc *acc, const s
  * out must stay unchanged until the end. */
 struct cal_space_moments_work {
     const struct ellipsoid_acc *acc;
-    const struct cal_rotation_acc *rot_acc;
+    const struct cal_rotation_acc_head *rot_acc;
     const struct cal_space_options *opt;
     struct cal_result *out;
     float expected;
@@ -67,7 +68,7 @@ struct cal_space_moments_work {
     };
 };
 enum cal_reason cal_space_moments_stage_begin(struct cal_space_moments_work *w, const struct ellipsoid_acc *acc,
-                                              const struct cal_rotation_acc *rot,
+                                              const struct cal_rotation_acc_head *rot,
                                               const struct cal_space_options *opt, float coverage_pct,
                                               struct cal_result *out);
 void cal_space_moments_stage_full(struct cal_space_moments_work *w);

@@ -24,6 +24,7 @@
 #include "calib/compass_model.h"
 #include "calib/ellipsoid_fit.h"
 #include "calib/vec3.h"
+#include "firmware/cal_space_points.h"
 #include "firmware/onsite_record.h"
 
 enum cal_session_state {
@@ -139,21 +140,30 @@ struct cal_session {
     float point_var_sum_ut2;     /* Σ over accepted captures of the per-axis variance of the mean */
     int ref_count;
     uint64_t next_progress_us;
-    /* Moments of the space modes (sensor frame) and of the rolling-deck fit of a plane
-     * circle (carrier frame): O(1) whatever the number of samples (issue 10). */
+    /* Moments of SPACE_ROTATION (sensor frame) and of the rolling-deck fit of a plane
+     * circle (carrier frame): O(1) whatever the number of samples (issue 10). SPACE_POINTS
+     * fills acc at END, from its points (cal_space_points.h). */
     struct ellipsoid_acc acc;          /* every accepted sample / point */
-    struct cal_rotation_acc rot_acc;   /* g⊗m moments for the rotation step (SPACE_POINTS:
-                                          static, with u) */
+    struct cal_rotation_acc rot_acc;   /* g⊗m moments for the rotation step (12 columns) */
     /* What one mode collects besides (the others' state shares the memory). */
     union {
         /* Space modes. */
         struct {
-            struct cal_acc_offset_acc acc_offset_acc; /* SPACE_POINTS: gravity moments */
-            struct cal_acc_offset_result acc_offset; /* SPACE_POINTS: the accelerometer offset step */
-            float point_acc_var_sum_g2;        /* point_var_sum_ut2 for the accelerometer */
             struct cal_direction_cells cells;  /* coverage */
-            vec3f_t last_accepted_mag_sensor_ut;
-            int have_last_accepted;
+            union {
+                struct { /* SPACE_ROTATION */
+                    vec3f_t last_accepted_mag_sensor_ut;
+                    int have_last_accepted;
+                };
+                struct { /* SPACE_POINTS */
+                    struct cal_space_points space_points;
+                    float point_acc_var_sum_g2;        /* point_var_sum_ut2 for the accelerometer */
+                    /* Written at END: the static rotation moments of the points, and the
+                     * accelerometer offset step (kept with the result for CAL,ACC). */
+                    struct cal_acc_offset_result acc_offset;
+                    struct cal_rotation_acc_static rot_static;
+                };
+            };
         };
         /* Plane modes: every level sample, the turn tracker, and retained points in the
          * carrier frame (where "level" is defined). */

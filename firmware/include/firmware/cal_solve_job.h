@@ -24,6 +24,9 @@
 #define CAL_SOLVE_REFERENCE_POINTS_PER_STEP 16
 /* Rolling-deck prediction test attitudes per step (of CAL_DECK_PREDICT_ATTITUDES). */
 #define CAL_SOLVE_DECK_ATTITUDES_PER_STEP 6
+/* SPACE_POINTS: points folded into the solve's moments per step (a 10- and a 21-column
+ * Givens row each: ≈ 6 k instructions). */
+#define CAL_SOLVE_FOLD_POINTS_PER_STEP 8
 
 void cal_solve_job_start(struct cal_session *s);
 /* One step. Returns CAL_EVENT_SOLVED when the job finished with this step (s->state is
