@@ -63,14 +63,14 @@ struct cal_rotation_acc_head {
     float batch_mean_sum, batch_mean_sq;
 };
 
-/* The continuous form (SPACE_ROTATION, the rolling deck): 12 columns, 416 B on ARM. */
+/* The continuous form (SPACE_ROTATION, the rolling deck): 12 columns, 424 B. */
 struct cal_rotation_acc {
     struct cal_rotation_acc_head h;
     float r[CAL_ROTATION_ACC_PACKED]; /* packed triangle, RᵀR = scatter of z */
     float mean[CAL_ROTATION_ACC_TERMS];
 };
 
-/* The static form (SPACE_POINTS): 21 columns, 1 020 B on ARM. Only the solve needs it: the
+/* The static form (SPACE_POINTS): 21 columns, 1 072 B. Only the solve needs it: the
  * session keeps the points (at most CAL_SPACE_POINTS_MAX) and folds them in at END. */
 struct cal_rotation_acc_static {
     struct cal_rotation_acc_head h;

@@ -11,8 +11,9 @@
  *
  * Session (the firmware owns the state; each step one call):
  *     ellipsoid_acc_add(&acc, m); cal_rotation_acc_add(&rot, m, a); cal_direction_cells_add(...)
- *     [SPACE_POINTS] cal_acc_offset_add(&acc_off, a) ... cal_acc_offset_solve(...)
- *     cal_space_solve_moments(&acc, &rot, &opt, &result)
+ *     [SPACE_POINTS: cal_rotation_acc_static_add(&rot_static, m, a) instead, and
+ *      cal_acc_offset_add(&acc_off, a) ... cal_acc_offset_solve(...)]
+ *     cal_space_solve_moments(&acc, &rot.h (or &rot_static.h), &opt, &result)
  */
 #ifndef CALIB_CAL_SPACE_MOMENTS_H
 #define CALIB_CAL_SPACE_MOMENTS_H

@@ -6,7 +6,7 @@
  * folds them into the solve's accumulators at END, in the order they were taken. The
  * folded accumulators are bit for bit the ones the session used to update per POINT, so
  * the solve (cal_space_moments.h) is unchanged; what moves is the 21-column static
- * rotation moments (1 020 B) out of the collection state, into solve-time memory.
+ * rotation moments (1 072 B) out of the collection state, into solve-time memory.
  */
 #ifndef FIRMWARE_CAL_SPACE_POINTS_H
 #define FIRMWARE_CAL_SPACE_POINTS_H
