@@ -180,7 +180,7 @@ static float coefficients_radial(const struct cal_rotation_acc_head *acc, const 
 
 /* T·coef (T the packed upper triangle of nt columns; out[nt..] zero). Row by row through
  * the packed layout (row i holds columns i..nt−1 in a run): the sums are the same, in the
- * same order, as indexing each entry, for half the instructions. */
+ * same order, as indexing each entry, with fewer instructions. */
 static void tri_mul(const float *r, int nt, const float *coef, float *out)
 {
     const float *row = r;
