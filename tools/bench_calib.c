@@ -62,8 +62,11 @@ int main(int argc, char **argv)
     }
     struct ellipse_acc eacc;
     ellipse_acc_init(&eacc, 0.0f);
-    struct cal_point_buffer buf;
-    cal_point_buffer_init_planar(&buf);
+    struct cal_circle_tracker tr;
+    struct cal_plane_level_acc sums;
+    struct cal_plane_turn turn;
+    cal_circle_tracker_init(&tr);
+    cal_plane_level_acc_init(&sums);
     for (int i = 0; i < 72; i++) {
         double c[3][3], b[3], g[3], m[3];
         synth_euler_to_c(5.0 * i, 0.0, 0.0, c);
@@ -71,12 +74,14 @@ int main(int argc, char **argv)
         synth_measure(&sc.d, b, 0.02, &rng, m);
         vec3f_t mf = vec3f((float)m[0], (float)m[1], (float)m[2]);
         ellipse_acc_add(&eacc, mf.x, mf.y);
-        cal_point_buffer_offer(&buf, mf, vec3f((float)g[0], (float)g[1], (float)g[2]), 0.2f);
+        (void)cal_circle_tracker_add(&tr, mf.x, mf.y, 0.0f, 0.0f, CAL_PLANE_TILT_LIMIT_DEG);
+        cal_plane_level_acc_add(&sums, mf, vec3f((float)g[0], (float)g[1], (float)g[2]));
     }
+    cal_plane_turn_make(&tr.bins, &sums, tr.tilt_max_deg, &turn);
     struct cal_plane_options popt;
     cal_plane_options_default(&popt);
-    r = cal_plane_circle_solve(&eacc, buf.mag_ut, buf.acc_g, buf.n, &popt, &res);
-    printf("plane circle: %s, %d points, H %.3f uT, acc count %d\n", cal_reason_name(r), buf.n,
+    r = cal_plane_circle_solve(&eacc, &turn, &popt, &res);
+    printf("plane circle: %s, %d samples, H %.3f uT, acc count %d\n", cal_reason_name(r), eacc.count,
            (double)res.quality.field_ut, acc.count);
 
     /* Rolling deck: the session's sequence, 2-D start with the deck's limits, then the
@@ -86,7 +91,8 @@ int main(int argc, char **argv)
     ellipse_acc_init(&eacc, 0.0f);
     ellipsoid_acc_init(&dmag, 0.0f);
     cal_rotation_acc_init(&ddip, 0.0f);
-    cal_point_buffer_init_planar(&buf);
+    cal_circle_tracker_init(&tr);
+    cal_plane_level_acc_init(&sums);
     float tilt_sq = 0.0f, tilt_max = 0.0f;
     const int n_deck = 3000;
     for (int i = 0; i < n_deck; i++) {
@@ -100,7 +106,9 @@ int main(int argc, char **argv)
         ellipse_acc_add(&eacc, att.level_mag.x, att.level_mag.y);
         ellipsoid_acc_add(&dmag, mf);
         cal_rotation_acc_add(&ddip, mf, gf);
-        cal_point_buffer_offer(&buf, mf, gf, 0.87f);
+        (void)cal_circle_tracker_add(&tr, att.level_mag.x, att.level_mag.y, att.pitch_deg, att.roll_deg,
+                                     CAL_DECK_TILT_LIMIT_DEG);
+        cal_plane_level_acc_add(&sums, mf, gf);
         tilt_sq += att.pitch_deg * att.pitch_deg + att.roll_deg * att.roll_deg;
         tilt_max = fmaxf(tilt_max, fmaxf(fabsf(att.pitch_deg), fabsf(att.roll_deg)));
     }
@@ -108,9 +116,10 @@ int main(int argc, char **argv)
     popt.max_residual_pct = 10.0f;
     popt.circle_max_gap_deg = 360.0f;
     struct cal_deck_info info;
-    r = cal_plane_circle_solve(&eacc, buf.mag_ut, buf.acc_g, buf.n, &popt, &res);
+    cal_plane_turn_make(&tr.bins, &sums, tilt_max, &turn);
+    r = cal_plane_circle_solve(&eacc, &turn, &popt, &res);
     if (r == CAL_OK) {
-        r = cal_plane_deck_refine(&dmag, &ddip, buf.mag_ut, buf.acc_g, buf.n, 0, sqrtf(tilt_sq / (float)n_deck),
+        r = cal_plane_deck_refine(&dmag, &ddip, &turn, 0, sqrtf(tilt_sq / (float)n_deck),
                                   tilt_max, 2.0f, 90.0f, &res, &info);
     }
     printf("plane deck: %s, hz %.3f uT (true %.3f), couplings %d, rotation %d, sigma %.3f deg\n",

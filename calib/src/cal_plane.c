@@ -30,6 +30,11 @@ void cal_circle_tracker_init(struct cal_circle_tracker *t)
     t->tilted = 0;
     t->too_fast = 0;
     t->pitch_sum_deg = t->roll_sum_deg = t->tilt_sq_sum_deg2 = t->tilt_max_deg = 0.0f;
+    cal_turn_bins_init(&t->bins);
+    t->last_x_ut = t->last_y_ut = t->last_step_ut = 0.0f;
+    t->typ_turn_deg = 0.0f;
+    t->hole_pending = 0;
+    t->after_hole = 0;
 }
 
 unsigned cal_circle_tracker_add(struct cal_circle_tracker *t, float x_ut, float y_ut,
@@ -50,13 +55,39 @@ unsigned cal_circle_tracker_add(struct cal_circle_tracker *t, float x_ut, float 
     t->box_min_y = fminf(t->box_min_y, y_ut);
     t->box_max_y = fmaxf(t->box_max_y, y_ut);
     t->since_anchor++;
+    /* A step far beyond the last one: the trace jumped over a hole (cal_plane_turn.h). */
+    if (t->samples > 0) {
+        const float step = hypotf(x_ut - t->last_x_ut, y_ut - t->last_y_ut);
+        if (step > fmaxf(CAL_TURN_HOLE_STEP_RATIO * t->last_step_ut, CAL_TURN_HOLE_MIN_STEP_UT)) {
+            t->hole_pending = 1;
+        }
+        t->last_step_ut = step;
+    }
+    t->last_x_ut = x_ut;
+    t->last_y_ut = y_ut;
     float dx = x_ut - t->anchor_x, dy = y_ut - t->anchor_y;
     if (hypotf(dx, dy) >= CAL_PLANE_MIN_CHORD_UT) {
         /* Eq. 3 sign: the field turns counter-clockwise when the carrier turns clockwise. */
         float chord = -atan2f(dy, dx) * DEG_PER_RAD;
         if (t->have_chord) {
             float turn = wrap180(chord - t->last_chord_deg);
+            const float before = t->unwrapped_deg;
             t->unwrapped_deg += turn;
+            /* The directions this chord passed (cal_plane_turn.h): a chord across a hole
+             * fills none, and the one after it only its own typical turn. */
+            const float a = fabsf(turn);
+            const int hole = t->hole_pending || !(a <= CAL_TURN_BINS_FILL_MAX_DEG);
+            if (hole) {
+                t->after_hole = 1;
+            } else if (t->after_hole) {
+                cal_turn_bins_fill(&t->bins, t->unwrapped_deg - 0.5f * t->typ_turn_deg,
+                                   t->unwrapped_deg + 0.5f * t->typ_turn_deg);
+                t->after_hole = 0;
+            } else {
+                cal_turn_bins_fill(&t->bins, fminf(before, t->unwrapped_deg) - 0.5f * a,
+                                   fmaxf(before, t->unwrapped_deg) + 0.5f * a);
+                t->typ_turn_deg = a;
+            }
             float step = fabsf(turn) / (float)t->since_anchor;
             t->max_step_deg = fmaxf(t->max_step_deg, step);
             if (step > CAL_PLANE_MAX_STEP_DEG) {
@@ -65,6 +96,7 @@ unsigned cal_circle_tracker_add(struct cal_circle_tracker *t, float x_ut, float 
             }
         }
         t->since_anchor = 0;
+        t->hole_pending = 0;
         t->last_chord_deg = chord;
         t->have_chord = 1;
         t->anchor_x = x_ut;
@@ -155,27 +187,18 @@ static enum cal_reason fail(struct cal_result *out, enum cal_reason why)
     return why;
 }
 
-/* Common tail: residuals, plausibility, eq. 8 mapping, quality. level[] are the retained
- * points' levelled fields. */
-static enum cal_reason finish(const struct ellipse_solution *sol, const vec3f_t *level, int n,
-                              int n_params, const struct cal_plane_options *opt,
-                              struct cal_result *out)
+/* Common tail: plausibility, eq. 8 mapping, quality, from the fit's residual RMS (µT) and
+ * the mean vertical of the levelled points (µT); n_figure: the point count the heading
+ * figure is taken with. */
+static enum cal_reason finish(const struct ellipse_solution *sol, float residual_rms_ut, float mean_z, int n_figure,
+                              int n_params, const struct cal_plane_options *opt, struct cal_result *out)
 {
     struct cal_quality *q = &out->quality;
     q->field_ut = sol->radius_ut;
     if (!(sol->radius_ut >= MIN_HORIZ_UT && sol->radius_ut <= CAL_FIELD_MAX_UT)) {
         return fail(out, CAL_FAIL_FIELD_IMPLAUSIBLE);
     }
-    float ss = 0.0f, mean_z = 0.0f;
-    for (int i = 0; i < n; i++) {
-        float dx = level[i].x - sol->hard_x_ut, dy = level[i].y - sol->hard_y_ut;
-        float x = sol->w[0][0] * dx + sol->w[0][1] * dy, y = sol->w[1][0] * dx + sol->w[1][1] * dy;
-        float r = hypotf(x, y) - sol->radius_ut;
-        ss += r * r;
-        mean_z += level[i].z;
-    }
-    mean_z /= (float)n;
-    q->residual_rms_ut = sqrtf(ss / (float)n);
+    q->residual_rms_ut = residual_rms_ut;
     q->residual_pct = 100.0f * q->residual_rms_ut / sol->radius_ut;
     if (!(q->residual_pct <= opt->max_residual_pct)) {
         return fail(out, CAL_FAIL_RESIDUAL_TOO_LARGE);
@@ -198,10 +221,25 @@ static enum cal_reason finish(const struct ellipse_solution *sol, const vec3f_t 
     /* Dip from the horizontal/vertical ratio of the levelled points. */
     q->dip_deg = atan2f(mean_z - hz, sol->radius_ut) * DEG_PER_RAD;
     /* The 2-D fit absorbs its own n_params degrees of freedom. */
-    q->heading_error_deg = cal_heading_error_from_residual_deg(q->residual_rms_ut, n, n_params, n_params,
+    q->heading_error_deg = cal_heading_error_from_residual_deg(q->residual_rms_ut, n_figure, n_params, n_params,
                                                                sol->radius_ut);
     q->reason = CAL_OK;
     return CAL_OK;
+}
+
+/* The points' residual RMS and mean vertical (PLANE_POINTS). */
+static float points_residual(const struct ellipse_solution *sol, const vec3f_t *level, int n, float *mean_z)
+{
+    float ss = 0.0f, z = 0.0f;
+    for (int i = 0; i < n; i++) {
+        float dx = level[i].x - sol->hard_x_ut, dy = level[i].y - sol->hard_y_ut;
+        float x = sol->w[0][0] * dx + sol->w[0][1] * dy, y = sol->w[1][0] * dx + sol->w[1][1] * dy;
+        float r = hypotf(x, y) - sol->radius_ut;
+        ss += r * r;
+        z += level[i].z;
+    }
+    *mean_z = z / (float)n;
+    return sqrtf(ss / (float)n);
 }
 
 static void start(struct cal_result *out, int n_acc, int n)
@@ -232,33 +270,30 @@ static enum cal_reason level_points(const vec3f_t *mag_ut, const vec3f_t *acc_g,
     return CAL_OK;
 }
 
-enum cal_reason cal_plane_circle_solve(const struct ellipse_acc *acc, const vec3f_t *mag_ut,
-                                       const vec3f_t *acc_g, int n,
+enum cal_reason cal_plane_circle_solve(const struct ellipse_acc *acc, const struct cal_plane_turn *turn,
                                        const struct cal_plane_options *opt, struct cal_result *out)
 {
-    start(out, acc->count, n);
-    if (n < 0 || n > CAL_POINT_BUFFER_MAX) {
-        return fail(out, CAL_FAIL_INVALID_INPUT);
-    }
-    if (acc->count < 5 || n < 5) {
+    start(out, acc->count, 0);
+    if (acc->count < 5 || turn->n < 5) {
         return fail(out, CAL_FAIL_TOO_FEW_POINTS);
     }
-    vec3f_t level[CAL_POINT_BUFFER_MAX];
-    enum cal_reason r = level_points(mag_ut, acc_g, n, opt->tilt_limit_deg, level);
-    if (r != CAL_OK) {
-        return fail(out, r);
+    /* Every sample in the fit was within the limit (the tracker's largest tilt). */
+    if (!(turn->tilt_max_deg <= opt->tilt_limit_deg)) {
+        return fail(out, CAL_FAIL_NOT_LEVEL);
     }
     struct ellipse_solution sol;
-    r = ellipse_fit_solve(acc, &sol);
+    enum cal_reason r = ellipse_fit_solve(acc, &sol);
     if (r != CAL_OK) {
         return fail(out, r);
     }
-    float gap;
-    out->quality.coverage_pct = cal_plane_coverage_pct(&sol, level, n, &gap);
-    if (!(gap <= opt->circle_max_gap_deg)) {
+    out->quality.coverage_pct = turn->coverage_pct;
+    if (!(turn->gap_deg <= opt->circle_max_gap_deg)) {
         return fail(out, CAL_FAIL_POOR_COVERAGE);
     }
-    return finish(&sol, level, n, 5, opt, out);
+    /* The residual from the moments, over every sample; the heading figure keeps the point
+     * count it was measured with (CAL_PLANE_CIRCLE_FIGURE_POINTS). */
+    const int n_figure = (acc->count < CAL_PLANE_CIRCLE_FIGURE_POINTS) ? acc->count : CAL_PLANE_CIRCLE_FIGURE_POINTS;
+    return finish(&sol, cal_ellipse_residual_rms_ut(acc, &sol), turn->mean_vert_ut, n_figure, 5, opt, out);
 }
 
 /* Circle through >= 4 points: x² + y² + D x + E y + F = 0 by least squares (centred). */
@@ -332,5 +367,7 @@ enum cal_reason cal_plane_points_solve(const vec3f_t *mag_ut, const vec3f_t *acc
     if (!(gap <= opt->max_gap_deg)) {
         return fail(out, CAL_FAIL_POOR_COVERAGE);
     }
-    return finish(&sol, level, n, n_params, opt, out);
+    float mean_z;
+    float rms = points_residual(&sol, level, n, &mean_z);
+    return finish(&sol, rms, mean_z, n, n_params, opt, out);
 }

@@ -4,6 +4,7 @@
 #include "calib/attitude.h"
 #include "calib/cal_coverage.h"
 #include "calib/cal_plane.h"
+#include "calib/cal_plane_turn.h"
 #include "calib/linalg.h"
 
 #include <math.h>
@@ -279,45 +280,38 @@ static int determined(float std_theta, float effect_ut_per_unit, float horiz_ut)
 
 struct points_judgement {
     float scale;            /* applied to W: the horizontal field is the 2-D fit's again */
-    float horiz_ut, vert_ut, residual_rms_ut, coverage_pct, gap_deg;
+    float horiz_ut, vert_ut, residual_rms_ut;
 };
 
-/* The retained points through the correction, levelled: mean horizontal field and vertical
- * component, the horizontal residual, the headings' coverage. F was fixed from the start's
- * vertical (hz at its prior): a scale only, so *w is rescaled to the 2-D fit's horizontal
- * field horiz0 (as the level path reports it). noinline (as in factory_solve_sensor.c):
- * its point buffer is then never on the stack together with the solve's frames. */
-__attribute__((noinline)) static void judge_points(mat3f_t *w, vec3f_t h, const vec3f_t *mag_ut, const vec3f_t *acc_g, int n, float horiz0,
-                         struct points_judgement *out)
+/* The turn through the correction b = W·(m − h), from the moments (no points): the RMS
+ * horizontal field H = √(mean |b|² − mean (gᵀb)²), and the mean vertical V = gᵀb. F was
+ * fixed from the start's vertical (hz at its prior): a scale only, so *w is rescaled to
+ * the 2-D fit's horizontal field horiz0 (as the level path reports it). The residual is
+ * the horizontal magnitude's, from the fit's own magnitude and vertical residuals (rm, rd:
+ * block_rms): to first order δh = (F·δ|b| − V·δv)/H, and with the correlation ρ = V/F that
+ * field noise gives the two (δ|b| = b̂·n, δv = ĝ·n),
+ *     δh² = (F²·rm² + V²·rd² − 2V²·rm·rd)/H² = rm² + (V/H)²·(rm − rd)²,
+ * which is the noise itself for a clean fit and grows with V/H when the two residuals
+ * disagree (a fit that keeps the magnitude but not the vertical, or the reverse). */
+static void judge_turn(const struct cal_plane_deck_problem *p, mat3f_t *w, vec3f_t h, float horiz0, float rm,
+                       float rd, struct points_judgement *out)
 {
-    vec3f_t level[CAL_POINT_BUFFER_MAX];
-    float hsum = 0.0f, vsum = 0.0f;
-    for (int i = 0; i < n; i++) {
-        struct attitude att;
-        attitude_compute(acc_g[i], mat3f_mul_vec(w, vec3f_sub(mag_ut[i], h)), &att);
-        level[i] = att.level_mag;
-        hsum += hypotf(att.level_mag.x, att.level_mag.y);
-        vsum += att.level_mag.z;
-    }
-    float horiz = hsum / (float)n, vert = vsum / (float)n;
+    struct onsite_params b;
+    onsite_params_from_hard_soft(&b, w, h);
+    float field_sq = cal_plane_mean_field_sq_ut2(p->mag, &b), vert = NAN, vert_var = NAN;
+    (void)cal_plane_vertical_stats(p->dip, &b, &vert, &vert_var);
+    float horiz = sqrtf(fmaxf(field_sq - vert * vert - vert_var, 0.0f));
     float c = (horiz > 0.0f && isfinite(horiz)) ? horiz0 / horiz : 1.0f;
     for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++) {
             w->m[i][j] *= c;
         }
     }
-    float ss = 0.0f;
-    for (int i = 0; i < n; i++) {
-        level[i] = vec3f_scale(level[i], c);
-        float r = hypotf(level[i].x, level[i].y) - horiz * c;
-        ss += r * r;
-    }
     out->scale = c;
     out->horiz_ut = horiz * c;
     out->vert_ut = vert * c;
-    out->residual_rms_ut = sqrtf(ss / (float)n);
-    struct ellipse_solution ident = {0.0f, 0.0f, {{1.0f, 0.0f}, {0.0f, 1.0f}}, out->horiz_ut, 1.0f, 0.0f};
-    out->coverage_pct = cal_plane_coverage_pct(&ident, level, n, &out->gap_deg);
+    const float vh = (horiz > 0.0f) ? vert / horiz : 0.0f;
+    out->residual_rms_ut = c * sqrtf(rm * rm + vh * vh * (rm - rd) * (rm - rd));
 }
 
 static enum cal_reason fail(struct cal_result *io, enum cal_reason why)
@@ -340,15 +334,9 @@ static enum cal_reason work_fail(struct cal_plane_deck_work *w, enum cal_reason 
 static int start(struct cal_plane_deck_work *w)
 {
     struct cal_result *io = w->io;
-    const vec3f_t *mag_ut = w->mag_ut, *acc_g = w->acc_g;
     const float horiz0 = io->quality.field_ut;
-    float vz = 0.0f;
-    for (int i = 0; i < w->n; i++) {
-        struct attitude att;
-        attitude_compute(acc_g[i], vec3f_sub(mag_ut[i], io->hard_iron_ut), &att);
-        vz += att.level_mag.z;
-    }
-    vz /= (float)w->n;
+    /* The mean levelled vertical of m − h over the turn: Σ gᵀm/n − ḡᵀh (cal_plane_turn.h). */
+    const float vz = w->turn.mean_vert_ut - vec3f_dot(w->turn.mean_down, io->hard_iron_ut);
     w->horiz0 = horiz0;
     struct cal_plane_deck_problem *p = &w->p;
     p->field_ut = sqrtf(horiz0 * horiz0 + vz * vz);
@@ -376,15 +364,13 @@ static int start(struct cal_plane_deck_work *w)
 }
 
 enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct ellipsoid_acc *mag,
-                                     const struct cal_rotation_acc *dip, const vec3f_t *mag_ut,
-                                     const vec3f_t *acc_g, int n, int hz_prior_known, float tilt_rms_deg,
-                                     float tilt_max_deg, float max_residual_pct, float max_gap_deg,
-                                     struct cal_result *io, struct cal_deck_info *info)
+                                     const struct cal_rotation_acc *dip, const struct cal_plane_turn *turn,
+                                     int hz_prior_known, float tilt_rms_deg, float tilt_max_deg,
+                                     float max_residual_pct, float max_gap_deg, struct cal_result *io,
+                                     struct cal_deck_info *info)
 {
     memset(w, 0, sizeof *w);
-    w->mag_ut = mag_ut;
-    w->acc_g = acc_g;
-    w->n = n;
+    w->turn = *turn;
     w->tilt_max_deg = tilt_max_deg;
     w->max_residual_pct = max_residual_pct;
     w->max_gap_deg = max_gap_deg;
@@ -401,7 +387,7 @@ enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct
     info->hz_std_ut = INFINITY;
     info->dip_rms = NAN;
     info->heading_sigma_deg = NAN;
-    if (mag->count < 2 * NP || dip->count < 2 * NP || n < 5 || n > CAL_POINT_BUFFER_MAX) {
+    if (mag->count < 2 * NP || dip->count < 2 * NP || turn->n < 2 * NP) {
         return work_fail(w, CAL_FAIL_TOO_FEW_POINTS);
     }
     if (!(tilt_rms_deg >= CAL_DECK_MIN_TILT_RMS_DEG)) {
@@ -556,9 +542,9 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
     if (!(info->dip_rms <= CAL_DECK_MAX_DIP_RMS)) {
         return work_fail(w, CAL_FAIL_ACCELERATION);   /* the tilt is unusable */
     }
-    /* Retained points through the correction: scale, residual, coverage. */
+    /* The turn through the correction: scale, residual; the heading coverage of the turn. */
     struct points_judgement pj;
-    judge_points(&w->w, w->h, w->mag_ut, w->acc_g, w->n, w->horiz0, &pj);
+    judge_turn(p, &w->w, w->h, w->horiz0, rm, rd, &pj);
     w->horiz = pj.horiz_ut;
     w->vert = pj.vert_ut;
     w->horiz_fit = w->horiz / pj.scale;   /* at the scale of θ */
@@ -569,8 +555,8 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
     if (!(q->residual_pct <= w->max_residual_pct)) {
         return work_fail(w, CAL_FAIL_RESIDUAL_TOO_LARGE);
     }
-    q->coverage_pct = pj.coverage_pct;
-    if (!(pj.gap_deg <= w->max_gap_deg)) {
+    q->coverage_pct = w->turn.coverage_pct;
+    if (!(w->turn.gap_deg <= w->max_gap_deg)) {
         return work_fail(w, CAL_FAIL_POOR_COVERAGE);
     }
     struct onsite_params params;   /* made again at the end (the same call on the same w, h) */
@@ -691,12 +677,12 @@ enum cal_reason cal_plane_deck_end(struct cal_plane_deck_work *w)
 }
 
 enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const struct cal_rotation_acc *dip,
-                                      const vec3f_t *mag_ut, const vec3f_t *acc_g, int n, int hz_prior_known,
+                                      const struct cal_plane_turn *turn, int hz_prior_known,
                                       float tilt_rms_deg, float tilt_max_deg, float max_residual_pct,
                                       float max_gap_deg, struct cal_result *io, struct cal_deck_info *info)
 {
     struct cal_plane_deck_work w;
-    enum cal_reason why = cal_plane_deck_begin(&w, mag, dip, mag_ut, acc_g, n, hz_prior_known, tilt_rms_deg,
+    enum cal_reason why = cal_plane_deck_begin(&w, mag, dip, turn, hz_prior_known, tilt_rms_deg,
                                                tilt_max_deg, max_residual_pct, max_gap_deg, io, info);
     if (why != CAL_OK) {
         return why;

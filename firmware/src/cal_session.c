@@ -24,15 +24,13 @@ void cal_session_start(struct cal_session *s, enum onsite_mode mode, float expec
     } else {
         cal_rotation_acc_init(&s->rot_acc, s->expected_field_ut); /* rotation, rolling deck */
     }
-    if (mode == ONSITE_PLANE_CIRCLE || mode == ONSITE_PLANE_POINTS) {
+    if (mode == ONSITE_PLANE_CIRCLE) {
         ellipse_acc_init(&s->plane_acc, s->expected_field_ut);
         cal_circle_tracker_init(&s->tracker);
+        cal_plane_level_acc_init(&s->level_acc);
         cal_deck_hz_est_init(&s->hz_est);
-        if (mode == ONSITE_PLANE_CIRCLE) {
-            cal_point_buffer_init_planar(&s->points.carrier);
-        } else {
-            cal_point_buffer_init(&s->points.carrier);
-        }
+    } else if (mode == ONSITE_PLANE_POINTS) {
+        s->plane_points.n = 0;   /* (zeroed above) */
     } else {
         cal_acc_offset_init(&s->acc_offset_acc);
         s->acc_offset.status = CAL_ACC_OFFSET_TOO_FEW;
@@ -55,10 +53,14 @@ void cal_session_close(struct cal_session *s)
 
 static int is_plane_mode(enum onsite_mode m) { return m == ONSITE_PLANE_CIRCLE || m == ONSITE_PLANE_POINTS; }
 
-/* Points taken so far: plane modes keep them, space modes count them in the accumulator. */
+/* Points taken so far: PLANE_POINTS keeps them, PLANE_CIRCLE counts the samples in its
+ * ellipse moments, space modes in theirs. */
 static int points_taken(const struct cal_session *s)
 {
-    return is_plane_mode(s->mode) ? s->points.carrier.n : s->acc.count;
+    if (s->mode == ONSITE_PLANE_POINTS) {
+        return s->plane_points.n;
+    }
+    return (s->mode == ONSITE_PLANE_CIRCLE) ? s->plane_acc.count : s->acc.count;
 }
 
 static int is_point_mode(enum onsite_mode m) { return m == ONSITE_SPACE_POINTS || m == ONSITE_PLANE_POINTS; }
@@ -66,7 +68,7 @@ static int is_point_mode(enum onsite_mode m) { return m == ONSITE_SPACE_POINTS |
 int cal_session_point(struct cal_session *s, int has_ref, float ref_heading_deg, uint64_t now_us)
 {
     if (s->state != CAL_SESSION_COLLECTING || !is_point_mode(s->mode) || s->capture.active ||
-        (is_plane_mode(s->mode) && s->points.carrier.n >= CAL_POINT_BUFFER_MAX)) {
+        (s->mode == ONSITE_PLANE_POINTS && s->plane_points.n >= CAL_PLANE_POINTS_MAX)) {
         return CAL_FAIL_INVALID_INPUT;
     }
     memset(&s->capture, 0, sizeof s->capture);
@@ -143,10 +145,14 @@ static enum cal_event finish_capture(struct cal_session *s, const struct compass
         struct compass_reading u;
         compass_correct_uncalibrated(model, c->mean_mag_sensor_ut, c->mean_acc_sensor_g,
                                      COMPASS_MAG_VALID | COMPASS_ACC_VALID, &u);
-        if (cal_point_buffer_append(&s->points.carrier, u.mag_carrier_ut, u.acc_carrier_g) != 0) {
+        struct cal_plane_point_set *p = &s->plane_points;
+        if (p->n >= CAL_PLANE_POINTS_MAX || !vec3f_is_finite(u.mag_carrier_ut) || !vec3f_is_finite(u.acc_carrier_g)) {
             return CAL_EVENT_POINT_INVALID;
         }
-        s->ref_heading_deg[s->points.carrier.n - 1] = c->has_ref ? c->ref_heading_deg : NAN;
+        p->mag_carrier_ut[p->n] = u.mag_carrier_ut;
+        p->acc_carrier_g[p->n] = u.acc_carrier_g;
+        p->ref_heading_deg[p->n] = c->has_ref ? c->ref_heading_deg : NAN;
+        p->n++;
     } else {
         /* SPACE_POINTS: the point goes into the moments and is not kept. */
         if (ellipsoid_acc_add(&s->acc, c->mean_mag_sensor_ut) != CAL_OK) {
@@ -241,34 +247,46 @@ float cal_session_coverage_pct(const struct cal_session *s)
         return fminf(100.0f, fabsf(s->tracker.unwrapped_deg) / 3.6f);
     }
     if (s->mode == ONSITE_PLANE_POINTS) {
-        return fminf(100.0f, 100.0f * (float)s->points.carrier.n / (float)CAL_PLANE_POINTS_FULL);
+        return fminf(100.0f, 100.0f * (float)s->plane_points.n / (float)CAL_PLANE_POINTS_FULL);
     }
     /* Field directions about the centre of what was seen, in 24 equal-area cells. */
     return cal_direction_cells_pct(&s->cells);
 }
 
-/* The disturbance reference of the pending record. Plane modes: the corrected field
- * magnitude and dip of the retained points, each taken through the model the pending record
- * would make (so it is what the main loop will see after SAVE; the points are carrier-frame:
- * v_sensor = Rᵀ·v_carrier), in pieces of retained points (the job steps them), the sums in
- * s->job. Space modes: the solve's field and dip (the rotation step's, or its start with
- * R = I), in the corrected frame by construction. */
+/* The disturbance reference of the pending record. PLANE_POINTS: the corrected field
+ * magnitude and dip of its points, each taken through the model the pending record would
+ * make (so it is what the main loop will see after SAVE; the points are carrier-frame:
+ * v_sensor = Rᵀ·v_carrier), in pieces of points (the job steps them), the sums in s->job.
+ * PLANE_CIRCLE: the same means from the turn's moments (session_plane_circle_reference).
+ * Space modes: the solve's field and dip (the rotation step's, or its start with R = I), in
+ * the corrected frame by construction. */
 int cal_session_retained_count(const struct cal_session *s)
 {
-    return is_plane_mode(s->mode) ? s->points.carrier.n : 0;
+    return (s->mode == ONSITE_PLANE_POINTS) ? s->plane_points.n : 0;
 }
 
 void cal_session_reference_points(struct cal_session *s, const struct compass_model *model, int from, int to)
 {
-    if (!is_plane_mode(s->mode)) {
+    if (s->mode == ONSITE_PLANE_CIRCLE) {
+        struct cal_solve_job *j = &s->job;
+        float field_ut, dip_deg;
+        if (from == 0 && session_plane_circle_reference(s, model, &field_ut, &dip_deg) == 0) {
+            j->field_sum = field_ut;
+            j->dip_sum = dip_deg;
+            j->ref_n = 1;
+        }
+        return;
+    }
+    if (s->mode != ONSITE_PLANE_POINTS) {
         return; /* the solve's own figures (cal_session_reference_finish) */
     }
     struct compass_model pending_model = *model;
     onsite_record_to_model(&s->pending, &pending_model);
     struct cal_solve_job *j = &s->job;
-    for (int i = from; i < to && i < s->points.carrier.n; i++) {
-        vec3f_t mag_sensor_ut = mat3f_tmul_vec(&model->R_carrier_sensor, s->points.carrier.mag_ut[i]);
-        vec3f_t acc_sensor_g = mat3f_tmul_vec(&model->R_carrier_sensor, s->points.carrier.acc_g[i]);
+    const struct cal_plane_point_set *p = &s->plane_points;
+    for (int i = from; i < to && i < p->n; i++) {
+        vec3f_t mag_sensor_ut = mat3f_tmul_vec(&model->R_carrier_sensor, p->mag_carrier_ut[i]);
+        vec3f_t acc_sensor_g = mat3f_tmul_vec(&model->R_carrier_sensor, p->acc_carrier_g[i]);
         struct compass_reading c;
         compass_correct_from_sensor(&pending_model, mag_sensor_ut, acc_sensor_g,
                                     COMPASS_MAG_VALID | COMPASS_ACC_VALID, &c);

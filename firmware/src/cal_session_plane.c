@@ -31,9 +31,9 @@ int session_plane_circle_sample(struct cal_session *s, const struct compass_read
     unsigned flags = cal_circle_tracker_add(&s->tracker, px, py, u.att.pitch_deg, u.att.roll_deg,
                                             CAL_DECK_TILT_LIMIT_DEG);
     if (!(flags & CIRCLE_TILTED) && ellipse_acc_add(&s->plane_acc, px, py) == CAL_OK) {
-        float scale = (s->expected_field_ut > 0.0f) ? s->expected_field_ut : u.field_ut;
-        cal_point_buffer_offer(&s->points.carrier, u.mag_carrier_ut, u.acc_carrier_g, CAL_PLANE_MIN_STEP_FRAC * scale);
-        /* The rolling-deck fit's moments (carrier frame; unused by a level turn). */
+        /* The turn's sums (mean vertical) and the rolling-deck fit's moments (carrier
+         * frame; the deck's, and the disturbance reference's: no points are kept). */
+        cal_plane_level_acc_add(&s->level_acc, u.mag_carrier_ut, u.acc_carrier_g);
         (void)ellipsoid_acc_add(&s->acc, u.mag_carrier_ut);
         (void)cal_rotation_acc_add(&s->rot_acc, u.mag_carrier_ut, u.acc_carrier_g);
     }
@@ -91,7 +91,8 @@ static enum cal_reason circle_solve(struct cal_session *s)
     }
     struct cal_plane_options opt;
     plane_options(s, &opt);
-    const struct cal_point_buffer *p = &s->points.carrier;
+    struct cal_plane_turn turn;
+    cal_plane_turn_make(&t->bins, &s->level_acc, t->tilt_max_deg, &turn);
     const float max_residual_pct = opt.max_residual_pct;
     s->deck.used = 0;
     s->deck.tilt_rms_deg = tilt_rms_deg;
@@ -105,11 +106,11 @@ static enum cal_reason circle_solve(struct cal_session *s)
         opt.max_residual_pct = CAL_DECK_START_MAX_RESIDUAL_PCT;
         opt.circle_max_gap_deg = CAL_DECK_START_MAX_GAP_DEG;
     }
-    enum cal_reason why = cal_plane_circle_solve(&s->plane_acc, p->mag_ut, p->acc_g, p->n, &opt, &s->result);
+    enum cal_reason why = cal_plane_circle_solve(&s->plane_acc, &turn, &opt, &s->result);
     if (why == CAL_OK && deck) {
         /* The rolling-deck fit's stages follow (session_plane_deck_*). */
-        why = cal_plane_deck_begin(&s->job.deck, &s->acc, &s->rot_acc, p->mag_ut, p->acc_g, p->n,
-                                   opt.expected_field_ut > 0.0f, tilt_rms_deg, t->tilt_max_deg, max_residual_pct,
+        why = cal_plane_deck_begin(&s->job.deck, &s->acc, &s->rot_acc, &turn, opt.expected_field_ut > 0.0f,
+                                   tilt_rms_deg, t->tilt_max_deg, max_residual_pct,
                                    CAL_DECK_MAX_GAP_DEG, &s->result, &s->deck);
         s->job.plane_deck = 1;
     }
@@ -123,15 +124,15 @@ static enum cal_reason circle_solve(struct cal_session *s)
  * classical compass swing on the factory-corrected headings. */
 static enum cal_reason deviation_solve(struct cal_session *s)
 {
-    const struct cal_point_buffer *p = &s->points.carrier;
-    float measured[CAL_POINT_BUFFER_MAX];
+    const struct cal_plane_point_set *p = &s->plane_points;
+    float measured[CAL_PLANE_POINTS_MAX];
     struct cal_quality *q = &s->result.quality;
     onsite_params_identity(&s->result.params);
     if (p->n >= 5) {
         struct cal_result *field_fit = &s->job.plane_field_fit;
         struct cal_plane_options opt;
         plane_options(s, &opt);
-        if (cal_plane_points_solve(p->mag_ut, p->acc_g, p->n, &opt, field_fit) == CAL_OK) {
+        if (cal_plane_points_solve(p->mag_carrier_ut, p->acc_carrier_g, p->n, &opt, field_fit) == CAL_OK) {
             s->result.params = field_fit->params;
             q->residual_rms_ut = field_fit->quality.residual_rms_ut;
             q->residual_pct = field_fit->quality.residual_pct;
@@ -141,9 +142,9 @@ static enum cal_reason deviation_solve(struct cal_session *s)
      * not yet mapped to the sensor frame) applied. */
     float field_sum = 0.0f;
     for (int i = 0; i < p->n; i++) {
-        vec3f_t m_carrier_ut = onsite_apply(&s->result.params, p->mag_ut[i]);
+        vec3f_t m_carrier_ut = onsite_apply(&s->result.params, p->mag_carrier_ut[i]);
         struct attitude att;
-        attitude_compute(p->acc_g[i], m_carrier_ut, &att);
+        attitude_compute(p->acc_carrier_g[i], m_carrier_ut, &att);
         if (fabsf(att.pitch_deg) > CAL_PLANE_TILT_LIMIT_DEG || fabsf(att.roll_deg) > CAL_PLANE_TILT_LIMIT_DEG) {
             return CAL_FAIL_NOT_LEVEL;
         }
@@ -154,7 +155,7 @@ static enum cal_reason deviation_solve(struct cal_session *s)
         field_sum += vec3f_norm(m_carrier_ut);
     }
     float rms = NAN;
-    enum cal_reason why = cal_deviation_fit(measured, s->ref_heading_deg, p->n, &s->deviation, &rms);
+    enum cal_reason why = cal_deviation_fit(measured, p->ref_heading_deg, p->n, &s->deviation, &rms);
     q->points_used = p->n;
     q->level_only = 1;
     q->heading_error_deg = rms;
@@ -164,7 +165,7 @@ static enum cal_reason deviation_solve(struct cal_session *s)
 
 int session_plane_begin(struct cal_session *s)
 {
-    const struct cal_point_buffer *p = &s->points.carrier;
+    const struct cal_plane_point_set *p = &s->plane_points;
     enum cal_reason why;
     s->deviation.valid = 0;
     s->job.plane_deck = 0;
@@ -176,7 +177,7 @@ int session_plane_begin(struct cal_session *s)
     } else {
         struct cal_plane_options opt;
         plane_options(s, &opt);
-        why = cal_plane_points_solve(p->mag_ut, p->acc_g, p->n, &opt, &s->result);
+        why = cal_plane_points_solve(p->mag_carrier_ut, p->acc_carrier_g, p->n, &opt, &s->result);
     }
     s->job.plane_why = why;
     return s->job.plane_deck;
@@ -205,7 +206,6 @@ int session_plane_deck_predict(struct cal_session *s, int attitudes)
 
 enum cal_reason session_plane_finish(struct cal_session *s, const struct compass_model *model)
 {
-    const struct cal_point_buffer *p = &s->points.carrier;
     enum cal_reason why = s->job.plane_why;
     if (s->job.plane_deck) {
         if (why == CAL_OK) {
@@ -217,7 +217,11 @@ enum cal_reason session_plane_finish(struct cal_session *s, const struct compass
     if (why == CAL_OK && !s->deviation.valid) {
         /* The reported figure: the fit's own error, the unseen rotation, coverage. */
         struct cal_quality *q = &s->result.quality;
-        float gap = cal_plane_heading_gap_deg(&s->result.params, p->mag_ut, p->acc_g, p->n);
+        /* The heading gap: PLANE_CIRCLE's turn (the tracker's bins), or the points'. */
+        float gap = (s->mode == ONSITE_PLANE_CIRCLE)
+                        ? cal_turn_bins_gap_deg(&s->tracker.bins)
+                        : cal_plane_heading_gap_deg(&s->result.params, s->plane_points.mag_carrier_ut,
+                                                    s->plane_points.acc_carrier_g, s->plane_points.n);
         int deck = (s->mode == ONSITE_PLANE_CIRCLE) && s->deck.used;
         q->heading_error_max_deg = cal_plane_predict_max_deg(q->heading_error_deg, &s->result.params.a, gap,
                                                              deck && s->deck.rotation_fitted, deck);
@@ -262,4 +266,25 @@ void session_plane_fill_pending(struct cal_session *s)
         r->deviation_deg[3] = d->d;
         r->deviation_deg[4] = d->e;
     }
+}
+
+int session_plane_circle_reference(const struct cal_session *s, const struct compass_model *model, float *field_ut,
+                                   float *dip_deg)
+{
+    /* The pending sensor-frame parameters in the carrier frame, where the moments are:
+     * A_carrier = R·A·Rᵀ, c_carrier = R·c (the inverse of carrier_to_sensor_frame). */
+    const mat3f_t *r = &model->R_carrier_sensor;
+    const mat3f_t rt = mat3f_transpose(r);
+    const mat3f_t art = mat3f_mul(&s->pending.params.a, &rt);
+    struct onsite_params p;
+    p.a = mat3f_mul(r, &art);
+    p.c = mat3f_mul_vec(r, s->pending.params.c);
+    float field_sq = cal_plane_mean_field_sq_ut2(&s->acc, &p), vert = NAN, vert_var = NAN;
+    if (cal_plane_vertical_stats(&s->rot_acc, &p, &vert, &vert_var) != 0 || !(field_sq > 0.0f)) {
+        return -1;
+    }
+    /* The mean magnitude and dip (|b| and asin(gᵀb/|b|) about their means: second order). */
+    *field_ut = sqrtf(field_sq);
+    *dip_deg = asinf(fmaxf(-1.0f, fminf(1.0f, vert / *field_ut))) * DEG_PER_RAD;
+    return (isfinite(*field_ut) && isfinite(*dip_deg)) ? 0 : -1;
 }

@@ -11,6 +11,8 @@ set_source_files_properties(test_vs_eigen.cpp eigen_reference.cpp test_rotation_
     COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 compass_unit_test(test_calib_plane test_plane.c ${CALFIT_SUPPORT})
 compass_unit_test(test_calib_plane_deck test_plane_deck.c ${CALFIT_SUPPORT})
+# Issue 10 part 3: the PLANE_CIRCLE turn without points (heading bins, figures from moments).
+compass_unit_test(test_calib_plane_turn test_plane_turn.c ${CALFIT_SUPPORT})
 
 # Benchmark (not a test): instruction counts with valgrind --tool=callgrind.
 add_executable(bench_calib ${CMAKE_SOURCE_DIR}/tools/bench_calib.c ${CALFIT_SUPPORT})

@@ -12,6 +12,7 @@
 #include "calib/cal_coverage.h"
 #include "calib/cal_deviation.h"
 #include "calib/cal_plane.h"
+#include "calib/cal_plane_turn.h"
 #include "synth.h"
 
 /* A symmetric 3-D soft iron and a hard iron larger than the horizontal field; no rotation
@@ -73,6 +74,42 @@ static double level_heading_error(const struct synth_distortion *d, const struct
     return worst;
 }
 
+/* A PLANE_CIRCLE turn as the session keeps it (cal_session_plane.c): the tracker (heading
+ * bins, largest tilt), the ellipse moments and the turn's sums; no points. */
+struct circle_run {
+    struct ellipse_acc acc;
+    struct cal_circle_tracker tr;
+    struct cal_plane_level_acc level;
+    unsigned flags;
+};
+
+static void circle_run_init(struct circle_run *c)
+{
+    ellipse_acc_init(&c->acc, 0.0f);
+    cal_circle_tracker_init(&c->tr);
+    cal_plane_level_acc_init(&c->level);
+    c->flags = 0;
+}
+
+/* One sample, the session's tilt limit for the tracker (a rolling deck's). */
+static void circle_run_add(struct circle_run *c, vec3f_t mag, vec3f_t g)
+{
+    struct attitude att;
+    attitude_compute(g, mag, &att);
+    c->flags = cal_circle_tracker_add(&c->tr, att.level_mag.x, att.level_mag.y, att.pitch_deg, att.roll_deg, 15.0f);
+    if (!(c->flags & CIRCLE_TILTED) && ellipse_acc_add(&c->acc, att.level_mag.x, att.level_mag.y) == CAL_OK) {
+        cal_plane_level_acc_add(&c->level, mag, g);
+    }
+}
+
+static enum cal_reason circle_run_solve(const struct circle_run *c, const struct cal_plane_options *opt,
+                                        struct cal_result *res)
+{
+    struct cal_plane_turn turn;
+    cal_plane_turn_make(&c->tr.bins, &c->level, c->tr.tilt_max_deg, &turn);
+    return cal_plane_circle_solve(&c->acc, &turn, opt, res);
+}
+
 static void test_plane_circle_recovers_2d(void **state)
 {
     (void)state;
@@ -82,33 +119,26 @@ static void test_plane_circle_recovers_2d(void **state)
         synth_seed(&rng, 40 + f);
         struct synth_distortion d;
         plane_distortion(&d, fields[f][0], fields[f][1]);
-        struct ellipse_acc acc;
-        struct cal_point_buffer buf;
-        struct cal_circle_tracker tr;
-        ellipse_acc_init(&acc, 0.0f);
-        cal_point_buffer_init_planar(&buf);
-        cal_circle_tracker_init(&tr);
-        unsigned flags = 0;
+        static struct circle_run run;
+        circle_run_init(&run);
         /* One and a bit turns at 10 Hz, 36°/s, on a deck rocking by 0.3° (the levelled fit
          * sees the vertical hard iron leak in as tilt·hz: the documented limitation). */
         for (int i = 0; i < 110; i++) {
             vec3f_t mag, g;
             level_sample(&d, 100.0 + 3.6 * i, 0.3 * sin(0.3 * i), 0.3 * cos(0.2 * i), 0.05, &rng, &mag, &g, NULL);
-            struct attitude att;
-            attitude_compute(g, mag, &att);
-            flags = cal_circle_tracker_add(&tr, att.level_mag.x, att.level_mag.y, att.pitch_deg,
-                                           att.roll_deg, CAL_PLANE_TILT_LIMIT_DEG);
-            assert_int_equal(ellipse_acc_add(&acc, att.level_mag.x, att.level_mag.y), CAL_OK);
-            cal_point_buffer_offer(&buf, mag, g, 0.01f * (float)d.field_ut);
+            circle_run_add(&run, mag, g);
         }
-        printf("tracker: turned %.1f deg, max step %.1f deg, too fast %d\n", (double)tr.unwrapped_deg,
-               (double)tr.max_step_deg, tr.too_fast);
-        assert_true(flags & CIRCLE_COMPLETE);
-        assert_int_equal(tr.too_fast, 0);
+        printf("tracker: turned %.1f deg, max step %.1f deg, too fast %d, gap %.0f deg\n",
+               (double)run.tr.unwrapped_deg, (double)run.tr.max_step_deg, run.tr.too_fast,
+               (double)cal_turn_bins_gap_deg(&run.tr.bins));
+        assert_true(run.flags & CIRCLE_COMPLETE);
+        assert_int_equal(run.tr.too_fast, 0);
+        assert_int_equal(run.acc.count, 110);
         struct cal_plane_options opt;
         cal_plane_options_default(&opt);
         struct cal_result res;
-        assert_int_equal(cal_plane_circle_solve(&acc, buf.mag_ut, buf.acc_g, buf.n, &opt, &res), CAL_OK);
+        assert_int_equal(circle_run_solve(&run, &opt, &res), CAL_OK);
+        assert_float_equal(res.quality.coverage_pct, 100.0f, 0.0f);   /* a full turn */
         assert_true(res.quality.level_only);
         /* 2-D hard iron at level: h_xy plus the constant the x/y-z soft-iron terms give. */
         double bz = d.field_ut * sin(d.dip_deg * 0.017453292519943295);
@@ -117,7 +147,7 @@ static void test_plane_circle_recovers_2d(void **state)
         assert_float_equal(res.hard_iron_ut.y, hy, 0.1);
         double err = level_heading_error(&d, &res.params);
         printf("plane circle F %.0f dip %.0f: %d pts, level heading error max %.3f deg, cov %.0f %%, pred %.3f\n",
-               d.field_ut, d.dip_deg, buf.n, err, (double)res.quality.coverage_pct,
+               d.field_ut, d.dip_deg, run.acc.count, err, (double)res.quality.coverage_pct,
                (double)res.quality.heading_error_deg);
         assert_true(err <= 0.3);
         /* Without calibration the same readings are far off. */
@@ -173,33 +203,31 @@ static void test_plane_refusals(void **state)
     cal_plane_options_default(&opt);
     struct cal_result res;
     /* Half a circle: POOR_COVERAGE. */
-    struct ellipse_acc acc;
-    struct cal_point_buffer buf;
-    ellipse_acc_init(&acc, 0.0f);
-    cal_point_buffer_init(&buf);
+    static struct circle_run run;
+    circle_run_init(&run);
     for (int i = 0; i < 50; i++) {
         vec3f_t mag, g;
         level_sample(&d, 3.6 * i, 0, 0, 0.05, &rng, &mag, &g, NULL);
-        ellipse_acc_add(&acc, mag.x, mag.y);
-        cal_point_buffer_append(&buf, mag, g);
+        circle_run_add(&run, mag, g);
     }
-    assert_int_equal(cal_plane_circle_solve(&acc, buf.mag_ut, buf.acc_g, buf.n, &opt, &res),
-                     CAL_FAIL_POOR_COVERAGE);
+    assert_int_equal(circle_run_solve(&run, &opt, &res), CAL_FAIL_POOR_COVERAGE);
     /* Tilted by 10°: NOT_LEVEL. */
-    ellipse_acc_init(&acc, 0.0f);
-    cal_point_buffer_init(&buf);
+    circle_run_init(&run);
     for (int i = 0; i < 40; i++) {
         vec3f_t mag, g;
         level_sample(&d, 9.0 * i, 10.0, 0, 0.05, &rng, &mag, &g, NULL);
-        ellipse_acc_add(&acc, mag.x, mag.y);
-        cal_point_buffer_append(&buf, mag, g);
+        circle_run_add(&run, mag, g);
     }
-    assert_int_equal(cal_plane_circle_solve(&acc, buf.mag_ut, buf.acc_g, buf.n, &opt, &res),
-                     CAL_FAIL_NOT_LEVEL);
+    assert_int_equal(circle_run_solve(&run, &opt, &res), CAL_FAIL_NOT_LEVEL);
     /* Too few. */
-    assert_int_equal(cal_plane_circle_solve(&acc, buf.mag_ut, buf.acc_g, 4, &opt, &res),
-                     CAL_FAIL_TOO_FEW_POINTS);
-    assert_int_equal(ellipse_acc_add(&acc, NAN, 1.0f), CAL_FAIL_INVALID_INPUT);
+    circle_run_init(&run);
+    for (int i = 0; i < 4; i++) {
+        vec3f_t mag, g;
+        level_sample(&d, 90.0 * i, 0, 0, 0.05, &rng, &mag, &g, NULL);
+        circle_run_add(&run, mag, g);
+    }
+    assert_int_equal(circle_run_solve(&run, &opt, &res), CAL_FAIL_TOO_FEW_POINTS);
+    assert_int_equal(ellipse_acc_add(&run.acc, NAN, 1.0f), CAL_FAIL_INVALID_INPUT);
     /* Points without references bunched in 90°: POOR_COVERAGE. */
     vec3f_t m[6], g[6];
     for (int i = 0; i < 6; i++) {

@@ -61,7 +61,8 @@ struct turn {
     struct ellipse_acc level;
     struct ellipsoid_acc mag;
     struct cal_rotation_acc dip;
-    struct cal_point_buffer points;
+    struct cal_circle_tracker tracker;      /* heading bins */
+    struct cal_plane_level_acc level_sums;  /* mean vertical */
     float tilt_sq, tilt_max;
     int n;
 };
@@ -77,7 +78,8 @@ static void deck_turn(const struct synth_distortion *d, double roll_deg, double 
     ellipse_acc_init(&t->level, 0.0f);
     ellipsoid_acc_init(&t->mag, 0.0f);
     cal_rotation_acc_init(&t->dip, 0.0f);
-    cal_point_buffer_init_planar(&t->points);
+    cal_circle_tracker_init(&t->tracker);
+    cal_plane_level_acc_init(&t->level_sums);
     t->tilt_sq = t->tilt_max = 0.0f;
     t->n = 0;
     for (int k = 0; k < 3000; k++) {
@@ -102,7 +104,9 @@ static void deck_turn(const struct synth_distortion *d, double roll_deg, double 
         ellipse_acc_add(&t->level, att.level_mag.x, att.level_mag.y);
         ellipsoid_acc_add(&t->mag, mf);
         cal_rotation_acc_add(&t->dip, mf, gf);
-        cal_point_buffer_offer(&t->points, mf, gf, 0.87f);
+        (void)cal_circle_tracker_add(&t->tracker, att.level_mag.x, att.level_mag.y, att.pitch_deg, att.roll_deg,
+                                     CAL_DECK_TILT_LIMIT_DEG);
+        cal_plane_level_acc_add(&t->level_sums, mf, gf);
         float tilt = fmaxf(fabsf(att.pitch_deg), fabsf(att.roll_deg));
         t->tilt_sq += att.pitch_deg * att.pitch_deg + att.roll_deg * att.roll_deg;
         t->tilt_max = fmaxf(t->tilt_max, tilt);
@@ -118,11 +122,13 @@ static enum cal_reason solve_turn(const struct turn *t, struct cal_result *res, 
     opt.tilt_limit_deg = CAL_DECK_TILT_LIMIT_DEG;
     opt.max_residual_pct = 10.0f;
     opt.circle_max_gap_deg = 360.0f;
-    enum cal_reason r = cal_plane_circle_solve(&t->level, t->points.mag_ut, t->points.acc_g, t->points.n, &opt, res);
+    struct cal_plane_turn turn;
+    cal_plane_turn_make(&t->tracker.bins, &t->level_sums, t->tilt_max, &turn);
+    enum cal_reason r = cal_plane_circle_solve(&t->level, &turn, &opt, res);
     if (r != CAL_OK) {
         return r;
     }
-    r = cal_plane_deck_refine(&t->mag, &t->dip, t->points.mag_ut, t->points.acc_g, t->points.n, 0,
+    r = cal_plane_deck_refine(&t->mag, &t->dip, &turn, 0,
                               sqrtf(t->tilt_sq / (float)t->n), t->tilt_max, 2.0f, 45.0f, res, info);
     printf("deck fit: %s, residual %.3f %%, dip rms %.4f, hz %.3f, couplings %d, rotation %d\n",
            cal_reason_name(r), (double)res->quality.residual_pct, (double)info->dip_rms,
@@ -238,16 +244,24 @@ static void too_few_samples(void **state)
     cal_rotation_acc_init(&dip, 0.0f);
     vec3f_t m[5] = {{30, 0, 30}, {0, 30, 30}, {-30, 0, 30}, {0, -30, 30}, {21, 21, 30}};
     vec3f_t g[5] = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+    struct cal_turn_bins bins;
+    struct cal_plane_level_acc sums;
+    cal_turn_bins_init(&bins);
+    cal_turn_bins_fill(&bins, 0.0f, 360.0f);
+    cal_plane_level_acc_init(&sums);
     for (int i = 0; i < 5; i++) {
         ellipsoid_acc_add(&mag, m[i]);
         cal_rotation_acc_add(&dip, m[i], g[i]);
+        cal_plane_level_acc_add(&sums, m[i], g[i]);
     }
+    struct cal_plane_turn turn;
+    cal_plane_turn_make(&bins, &sums, 0.0f, &turn);
     struct cal_result res;
     memset(&res, 0, sizeof res);
     res.soft_w = mat3f_identity();
     res.quality.field_ut = 30.0f;
     struct cal_deck_info info;
-    assert_int_equal(cal_plane_deck_refine(&mag, &dip, m, g, 5, 0, 5.0f, 10.0f, 2.0f, 45.0f, &res, &info),
+    assert_int_equal(cal_plane_deck_refine(&mag, &dip, &turn, 0, 5.0f, 10.0f, 2.0f, 45.0f, &res, &info),
                      CAL_FAIL_TOO_FEW_POINTS);
 }
 

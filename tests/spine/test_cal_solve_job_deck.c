@@ -96,7 +96,6 @@ static int setup(void **state)
 static enum cal_reason calib_one_go(const struct cal_session *c, struct cal_result *want, struct cal_deck_info *info)
 {
     const struct cal_circle_tracker *t = &c->tracker;
-    const struct cal_point_buffer *p = &c->points.carrier;
     const float n_acc = (float)(t->samples > 0 ? t->samples : 1);
     const float tilt_rms_deg = sqrtf(t->tilt_sq_sum_deg2 / n_acc);
     assert_true(tilt_rms_deg >= CAL_DECK_MIN_TILT_RMS_DEG);
@@ -110,9 +109,11 @@ static enum cal_reason calib_one_go(const struct cal_session *c, struct cal_resu
     want->quality.points_used = t->samples;
     want->quality.level_only = 1;
     want->quality.coverage_pct = fminf(100.0f, fabsf(t->unwrapped_deg) / 3.6f);
-    enum cal_reason why = cal_plane_circle_solve(&c->plane_acc, p->mag_ut, p->acc_g, p->n, &opt, want);
+    struct cal_plane_turn turn;
+    cal_plane_turn_make(&t->bins, &c->level_acc, t->tilt_max_deg, &turn);
+    enum cal_reason why = cal_plane_circle_solve(&c->plane_acc, &turn, &opt, want);
     assert_int_equal(why, CAL_OK);
-    return cal_plane_deck_refine(&c->acc, &c->rot_acc, p->mag_ut, p->acc_g, p->n, 0, tilt_rms_deg,
+    return cal_plane_deck_refine(&c->acc, &c->rot_acc, &turn, 0, tilt_rms_deg,
                                  t->tilt_max_deg, max_residual_pct, CAL_DECK_MAX_GAP_DEG, want, info);
 }
 

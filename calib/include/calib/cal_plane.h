@@ -32,6 +32,7 @@
 #define CALIB_CAL_PLANE_H
 
 #include "calib/cal_ellipse.h"
+#include "calib/cal_plane_turn.h"
 #include "calib/cal_quality.h"
 #include "calib/cal_space.h"
 #include "calib/vec3.h"
@@ -62,6 +63,12 @@ struct cal_circle_tracker {
      * (a rolling deck: cal_plane_deck.h) */
     float pitch_sum_deg, roll_sum_deg, tilt_sq_sum_deg2, tilt_max_deg;
     int too_fast;           /* steps beyond CAL_PLANE_MAX_STEP_DEG */
+    struct cal_turn_bins bins;  /* chord directions passed (cal_plane_turn.h): the gap */
+    float last_x_ut, last_y_ut; /* the last sample, and the step to it (hole test) */
+    float last_step_ut;
+    float typ_turn_deg;         /* turn of the last chord not across a hole */
+    int hole_pending;           /* a jump since the last anchor: this chord crosses a hole */
+    int after_hole;             /* the last chord crossed a hole */
 };
 
 enum cal_circle_flags {
@@ -94,15 +101,19 @@ void cal_plane_options_default(struct cal_plane_options *opt);
 float cal_plane_coverage_pct(const struct ellipse_solution *sol, const vec3f_t *level_ut, int n,
                              float *max_gap_deg);
 
-/* PLANE_CIRCLE solve: acc holds every (level) sample; mag_ut/acc_g the n <= 64 retained
- * uncorrected points (carrier frame) used for the tilt check, residual and coverage.
- * Stack ~1 KB. Returns out->quality.reason: CAL_OK, TOO_FEW_POINTS (< 5), NOT_LEVEL (a
- * retained point beyond the tilt limit), POOR_COVERAGE (a gap in the corrected
- * headings of the retained points above opt->circle_max_gap_deg), NOT_ELLIPSOID,
- * SOFT_IRON_IMPLAUSIBLE, FIELD_IMPLAUSIBLE (horizontal field < 2 µT or > 80 µT),
- * RESIDUAL_TOO_LARGE, INVALID_INPUT, NUMERICAL. out->quality.level_only = 1. */
-enum cal_reason cal_plane_circle_solve(const struct ellipse_acc *acc, const vec3f_t *mag_ut,
-                                       const vec3f_t *acc_g, int n,
+/* The point count the PLANE_CIRCLE heading figure (cal_heading_error_from_residual_deg) is
+ * taken with: the 64 retained points it was measured with before the circle kept none (the
+ * samples of a turn are not independent; issue 10 part 3, docs/benchmarks.md). */
+#define CAL_PLANE_CIRCLE_FIGURE_POINTS 64
+
+/* PLANE_CIRCLE solve from O(1) state: acc holds every accepted sample; turn the tracker's
+ * largest tilt, heading gap and coverage, and the mean vertical (cal_plane_turn.h). The
+ * residual comes from the moments. Returns out->quality.reason: CAL_OK, TOO_FEW_POINTS
+ * (< 5 samples), NOT_LEVEL (a sample beyond opt->tilt_limit_deg), POOR_COVERAGE (a heading
+ * gap above opt->circle_max_gap_deg), NOT_ELLIPSOID, SOFT_IRON_IMPLAUSIBLE,
+ * FIELD_IMPLAUSIBLE (horizontal field < 2 µT or > 80 µT), RESIDUAL_TOO_LARGE,
+ * INVALID_INPUT, NUMERICAL. out->quality.level_only = 1. */
+enum cal_reason cal_plane_circle_solve(const struct ellipse_acc *acc, const struct cal_plane_turn *turn,
                                        const struct cal_plane_options *opt, struct cal_result *out);
 
 /* PLANE_POINTS without reference headings: n (4..64) static level points (carrier frame,

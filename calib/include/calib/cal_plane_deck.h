@@ -34,6 +34,7 @@
 #ifndef CALIB_CAL_PLANE_DECK_H
 #define CALIB_CAL_PLANE_DECK_H
 
+#include "calib/cal_plane_turn.h"
 #include "calib/cal_rotation_acc.h"
 #include "calib/cal_space.h"
 #include "calib/ellipsoid_fit.h"
@@ -98,8 +99,10 @@ struct cal_deck_info {
 /* Refine a PLANE_CIRCLE result (io: from cal_plane_circle_solve with the deck's tilt limit,
  * carrier frame, W = [[W2, 0], [0, 1]], h = (h2, hz prior)) with the attitude of every
  * sample. mag: ellipsoid moments of every used sample (carrier frame); dip: the
- * rotation-step moments of the same samples (carrier frame, gated |a|); mag_ut/acc_g: the
- * n retained points (coverage and residual). hz_prior_known: io's hz comes from the
+ * rotation-step moments of the same samples (carrier frame, gated |a|); turn: the turn's
+ * heading gap and coverage and its mean vertical (cal_plane_turn.h; no points: the
+ * horizontal field, vertical and residual after the fit come from the moments).
+ * hz_prior_known: io's hz comes from the
  * expected field. tilt_rms_deg / tilt_max_deg: the turn's tilt. max_residual_pct: the
  * residual limit (of the field). Returns CAL_OK (io updated, info filled), ACCELERATION
  * (the dip residual says the attitude is disturbed by linear acceleration), RESIDUAL_TOO_LARGE,
@@ -108,7 +111,7 @@ struct cal_deck_info {
  * CAL_DECK_MIN_TILT_RMS_DEG returns CAL_OK with io unchanged and info->used = 0.
  * Stack: the work (716 B on ARM) and one stage's frames; O(iterations · 12²·29). */
 enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const struct cal_rotation_acc *dip,
-                                      const vec3f_t *mag_ut, const vec3f_t *acc_g, int n, int hz_prior_known,
+                                      const struct cal_plane_turn *turn, int hz_prior_known,
                                       float tilt_rms_deg, float tilt_max_deg, float max_residual_pct,
                                       float max_gap_deg, struct cal_result *io, struct cal_deck_info *info);
 
@@ -128,7 +131,8 @@ enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const str
  *       }
  *   }
  * A level turn (info->used = 0) passes through every stage with io unchanged. The work
- * keeps pointers to every argument: they must stay in place and unchanged until the end. */
+ * keeps pointers to the moments, io and info (turn is copied): they must stay in place and
+ * unchanged until the end. */
 struct cal_plane_deck_problem {
     const struct ellipsoid_acc *mag;
     const struct cal_rotation_acc *dip;
@@ -166,8 +170,7 @@ struct cal_plane_deck_work {
     int half;                           /* 1: the triangle's magnitude rows are in */
     int attitude;                       /* next test attitude */
     int count;
-    const vec3f_t *mag_ut, *acc_g;
-    int n;
+    struct cal_plane_turn turn;         /* copied: the caller's may go */
     float tilt_max_deg, max_residual_pct, max_gap_deg;
     struct cal_result *io;
     struct cal_deck_info *info;
@@ -191,10 +194,10 @@ struct cal_plane_deck_work {
 };
 
 enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct ellipsoid_acc *mag,
-                                     const struct cal_rotation_acc *dip, const vec3f_t *mag_ut,
-                                     const vec3f_t *acc_g, int n, int hz_prior_known, float tilt_rms_deg,
-                                     float tilt_max_deg, float max_residual_pct, float max_gap_deg,
-                                     struct cal_result *io, struct cal_deck_info *info);
+                                     const struct cal_rotation_acc *dip, const struct cal_plane_turn *turn,
+                                     int hz_prior_known, float tilt_rms_deg, float tilt_max_deg,
+                                     float max_residual_pct, float max_gap_deg, struct cal_result *io,
+                                     struct cal_deck_info *info);
 /* Returns 1 while more calls are needed. */
 int cal_plane_deck_iterate(struct cal_plane_deck_work *w);
 enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w);

@@ -27,8 +27,11 @@
 
 /* Largest over the deck fit's 36 level and tilted attitudes ≈ this many times its 1-σ RMS
  * (more than the space modes' CAL_PREDICT_MAX_FACTOR: measured on random rolling-deck
- * cases, tools/prediction_distribution.py --mode PLANE_DECK, docs/benchmarks.md). */
-#define CAL_PLANE_DECK_MAX_FACTOR 3.25f
+ * cases, tools/prediction_distribution.py --mode PLANE_DECK, docs/benchmarks.md). It was
+ * 3.25 while the heading gap came from 64 retained points, whose decimation left 18-44°
+ * on a full deck turn (coverage factor 1.19 on average); the turn's heading bins see
+ * no gap there, so the factor carries that 1.19 (issue 10 part 3). */
+#define CAL_PLANE_DECK_MAX_FACTOR 3.85f
 
 /* Rotation term alone (deg) for the carrier-frame correction w (its horizontal block). */
 float cal_plane_rotation_term_deg(const mat3f_t *w);

@@ -18,6 +18,7 @@
 #include "calib/cal_ellipse.h"
 #include "calib/cal_plane.h"
 #include "calib/cal_plane_deck.h"
+#include "calib/cal_plane_turn.h"
 #include "calib/cal_quality.h"
 #include "calib/cal_space.h"
 #include "calib/cal_space_moments.h"
@@ -67,16 +68,22 @@ enum cal_session_state {
  * it has judged the attitude (linear acceleration blurs the start most). */
 #define CAL_DECK_START_MAX_RESIDUAL_PCT 100.0f
 #define CAL_DECK_START_MAX_GAP_DEG 360.0f
-/* ... and the largest heading gap of the retained points after the deck fit: it judges
- * the turn on a rolling deck (the tracker's count can lose a part of it). Wider than a
- * level turn's 30°: the points are taken by field step, which the roll triggers too, so
- * they are less even (every sample is in the moments). */
+/* ... and the largest heading gap of the turn (the tracker's bins, cal_plane_turn.h) after
+ * the deck fit: it judges the turn on a rolling deck (the tracker's count can lose a part
+ * of it while the running hz settles). Wider than a level turn's 30°. */
 #define CAL_DECK_MAX_GAP_DEG 60.0f
 /* Plane circle: the least turn an explicit END accepts. */
 #define CAL_PLANE_END_MIN_TURN_DEG 330.0f
-/* Plane circle: retained points are kept this far apart (fraction of the field; half the
- * space rotation's step: a level turn sees only a circle, not a sphere). */
-#define CAL_PLANE_MIN_STEP_FRAC (0.5f * CAL_ROTATION_MIN_STEP_FRAC)
+/* PLANE_POINTS: the captured points (carrier frame) and their reference headings (NAN:
+ * none). CAL,POINT beyond CAL_PLANE_POINTS_MAX is refused (POINT_BUFFER_FULL): points are
+ * captured one by one, 8-12 make a swing. */
+#define CAL_PLANE_POINTS_MAX 24
+struct cal_plane_point_set {
+    vec3f_t mag_carrier_ut[CAL_PLANE_POINTS_MAX];
+    vec3f_t acc_carrier_g[CAL_PLANE_POINTS_MAX];
+    float ref_heading_deg[CAL_PLANE_POINTS_MAX];
+    int n;
+};
 
 /* One POINT capture, of factory-corrected sensor-frame samples. */
 struct cal_capture {
@@ -155,22 +162,24 @@ struct cal_session {
             vec3f_t last_accepted_mag_sensor_ut;
             int have_last_accepted;
         };
-        /* Plane modes: every level sample, the turn tracker, and retained points in the
-         * carrier frame (where "level" is defined). */
-        struct {
-            struct ellipse_acc plane_acc;
-            struct cal_circle_tracker tracker;
+        /* Plane modes, in the carrier frame (where "level" is defined). PLANE_CIRCLE keeps
+         * no points: every level sample in the ellipse moments, the turn tracker (with its
+         * heading bins), the turn's sums and the running hz (cal_plane_turn.h).
+         * PLANE_POINTS keeps its few captured points (solved as a set). */
+        union {
             struct {
-                struct cal_point_buffer carrier;
-            } points;
-            float ref_heading_deg[CAL_POINT_BUFFER_MAX];
+                struct ellipse_acc plane_acc;
+                struct cal_circle_tracker tracker;
+                struct cal_plane_level_acc level_acc;
+                struct cal_deck_hz_est hz_est;     /* running hz of a rolling turn */
+            };
+            struct cal_plane_point_set plane_points;
         };
     };
     /* result */
     struct cal_result result;
     struct deviation_params deviation; /* PLANE_POINTS with references */
     struct cal_deck_info deck;         /* PLANE_CIRCLE: what the rolling-deck fit determined */
-    struct cal_deck_hz_est hz_est;     /* PLANE_CIRCLE: running hz of a rolling turn */
     struct onsite_record pending;      /* what SAVE would store (valid when result OK) */
 };
 

@@ -32,6 +32,11 @@ int session_plane_deck_finish(struct cal_session *s);
 int session_plane_deck_predict_begin(struct cal_session *s);
 int session_plane_deck_predict(struct cal_session *s, int attitudes);
 enum cal_reason session_plane_finish(struct cal_session *s, const struct compass_model *model);
+/* PLANE_CIRCLE's disturbance reference from the moments (no points): the mean corrected
+ * magnitude and dip of the turn's samples through the pending record's parameters (what
+ * the main loop will see after SAVE). Returns 0, or -1 (outputs unset) without moments. */
+int session_plane_circle_reference(const struct cal_session *s, const struct compass_model *model, float *field_ut,
+                                   float *dip_deg);
 /* Plane-specific parts of the pending record (deviation coefficients, level-only). */
 void session_plane_fill_pending(struct cal_session *s);
 
