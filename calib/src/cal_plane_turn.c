@@ -166,12 +166,12 @@ int cal_plane_vertical_stats(const struct cal_rotation_acc *acc, const struct on
 {
     *mean_ut = NAN;
     *var_ut2 = NAN;
-    if (acc->count < 2 || acc->terms != CAL_ROTATION_ACC_TERMS || acc->static_points) {
+    if (acc->h.count < 2 || acc->h.terms != CAL_ROTATION_ACC_TERMS || acc->h.static_points) {
         return -1;
     }
     /* gᵀ(A·m + c) = Σ_jk s·A_jk·g_j·u_k + Σ_j (A·c0 + c)_j·g_j on z = [g⊗u, g]. */
-    const float s = acc->scale_ut;
-    const vec3f_t kc = vec3f_add(mat3f_mul_vec(&p->a, acc->centre_ut), p->c);
+    const float s = acc->h.scale_ut;
+    const vec3f_t kc = vec3f_add(mat3f_mul_vec(&p->a, acc->h.centre_ut), p->c);
     const float kv[3] = {kc.x, kc.y, kc.z};
     float w[CAL_ROTATION_ACC_TERMS];
     for (int j = 0; j < 3; j++) {
@@ -191,6 +191,6 @@ int cal_plane_vertical_stats(const struct cal_rotation_acc *acc, const struct on
         ss += tw[t] * tw[t];
     }
     *mean_ut = mean;
-    *var_ut2 = ss / (float)acc->count;
+    *var_ut2 = ss / (float)acc->h.count;
     return 0;
 }

@@ -208,13 +208,11 @@ static void field_and_vertical_against_samples(void **state)
     assert_true(fabs(turn.mean_vert_ut - sum_gm / n) <= 1e-3);
     assert_float_equal(turn.tilt_max_deg, 3.0f, 0.0f);
     assert_float_equal(turn.gap_deg, 360.0f, 0.0f);
-    /* Too little, or a static accumulator: refused, not garbage. */
+    /* Too little: refused, not garbage (a static accumulator is another type now). */
     struct cal_rotation_acc empty;
     cal_rotation_acc_init(&empty, 0.0f);
     assert_int_equal(cal_plane_vertical_stats(&empty, &p, &mv, &vv), -1);
     assert_true(isnan(mv) && isnan(vv));
-    cal_rotation_acc_init_static(&empty, 0.0f);
-    assert_int_equal(cal_plane_vertical_stats(&empty, &p, &mv, &vv), -1);
     struct ellipsoid_acc none;
     ellipsoid_acc_init(&none, 0.0f);
     assert_true(isnan(cal_plane_mean_field_sq_ut2(&none, &p)));
