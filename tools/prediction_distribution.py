@@ -7,7 +7,7 @@ reported figure. Issue 10's goal: measured within 0.5x..1.5x of the figure (+0.0
 
     prediction_distribution.py --sim SIM --gen GEN --scenarios DIR [--cases N] [--seed S]
         [--mode SPACE_POINTS|SPACE_ROTATION|PLANE_DECK|PLANE_CIRCLE|PLANE_POINTS]
-        [--iron general|symmetric] [--min-share 0.95] [--json]
+        [--iron general|symmetric] [--ref] [--min-share 0.95] [--json] [--details FILE]
 
 Plane modes (issue 10 part 2): PLANE_DECK is a full turn on a deck rolling ±10° / pitching
 ±6° (random frequencies 0.1-0.2 Hz), judged on sweeps within ±10° of level; PLANE_CIRCLE
@@ -15,6 +15,11 @@ Plane modes (issue 10 part 2): PLANE_DECK is a full turn on a deck rolling ±10�
 symmetric draws a symmetric soft iron (no rotation about the vertical for a level fit to
 miss); general (the default, as for the space modes) has independent off-diagonal terms,
 whose antisymmetric part a level turn cannot see at all.
+
+--ref: PLANE_POINTS with each point's reference heading (CAL,POINT,<deg>): the deviation
+curve's constant term then measures the rotation about the vertical. --details FILE: one
+JSON line per case (the case's parameters, the RESULT fields, measured level / tilted max)
+for studying which cases fall outside.
 
 Exit 1 when --min-share is given and not met.
 """
@@ -83,6 +88,8 @@ def run_case(a, case, tmp):
         r = random.Random(int(case["seed"]))
         case = dict(case, deck=f"10 {r.uniform(0.1, 0.2):.3f} 6 {r.uniform(0.1, 0.2):.3f}")
         scn = deck_scenario(case, tmp)
+    if a.ref:
+        session += ":OK:ref"
     cmd = [sys.executable, os.path.join(HERE, "..", "tests", "replay", "replay_case.py"), "--sim", a.sim,
            "--gen", a.gen, "--scenario", scn, "--session", session, "--keep", tmp]
     for k in ("hard_iron", "soft_iron", "field", "noise", "seed"):
@@ -95,10 +102,18 @@ def run_case(a, case, tmp):
     predicted = float(f[8])
     holds = list(csv.DictReader(open(os.path.join(tmp, "holds.csv"))))
     t_from = float(holds[first]["t_start_s"]) - 1e-6
-    rep = subprocess.run([sys.executable, os.path.join(HERE, "heading_report.py"), "--output",
-                          os.path.join(tmp, "out.txt"), "--truth", os.path.join(tmp, "truth.csv"),
-                          f"--from={t_from}", "--quiet", "--json"], capture_output=True, text=True)
-    measured = json.loads(rep.stdout.strip().splitlines()[-1])["heading_max"]
+    def worst(t0, t1=1e18):
+        rep = subprocess.run([sys.executable, os.path.join(HERE, "heading_report.py"), "--output",
+                              os.path.join(tmp, "out.txt"), "--truth", os.path.join(tmp, "truth.csv"),
+                              f"--from={t0}", f"--until={t1}", "--quiet", "--json"], capture_output=True, text=True)
+        return json.loads(rep.stdout.strip().splitlines()[-1])["heading_max"]
+    measured = worst(t_from)
+    if a.details and a.mode.startswith("SPACE"):
+        # Level part of the evaluation: SPACE_POINTS holds 12-23; the tumble's level holds.
+        lv = [h for h in holds[first:] if abs(float(h.get("pitch_deg", 0))) < 1e-6 and abs(float(h.get("roll_deg", 0))) < 1e-6]
+        if lv:
+            case["measured_level"] = worst(float(lv[0]["t_start_s"]) - 1e-6, float(lv[-1]["t_end_s"]) + 1e-6) \
+                if "t_end_s" in lv[-1] else None
     return (predicted, measured), res
 
 
@@ -111,11 +126,14 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--mode", default="SPACE_POINTS", choices=sorted(MODES))
     ap.add_argument("--iron", default="general", choices=["general", "symmetric"])
+    ap.add_argument("--ref", action="store_true")
+    ap.add_argument("--details")
     ap.add_argument("--min-share", type=float)
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
     rng = random.Random(a.seed)
     ratios, inside, refused = [], 0, 0
+    details = open(a.details, "w") if a.details else None
     for i in range(a.cases):
         # Plane modes: dip to ±70° (a level turn needs a horizontal field).
         case = random_case(rng, a.iron == "symmetric", 70.0 if a.mode.startswith("PLANE") else 75.0)
@@ -128,6 +146,8 @@ def main():
             continue
         p, m = pm
         ok = 0.5 * p - 0.02 <= m <= 1.5 * p + 0.02
+        if details:
+            details.write(json.dumps(dict(case, index=i, predicted=p, measured=m, inside=ok, result=res.strip())) + "\n")
         inside += ok
         ratios.append(m / p if p > 0 else float("inf"))
         if not a.json:

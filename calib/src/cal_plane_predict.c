@@ -4,6 +4,7 @@
 #include "calib/attitude.h"
 #include "calib/cal_coverage.h"
 #include "calib/cal_plane.h"
+#include "calib/cal_predict.h"
 #include "calib/cal_quality.h"
 
 #include <math.h>
@@ -18,6 +19,11 @@ float cal_plane_rotation_term_deg(const mat3f_t *w)
         return NAN;
     }
     return CAL_PLANE_ROT_PER_ANISOTROPY * (hi / lo - 1.0f) * DEG_PER_RAD;
+}
+
+float cal_plane_assumed_deg(const mat3f_t *w, int rotation_fitted)
+{
+    return rotation_fitted ? 0.0f : cal_plane_rotation_term_deg(w);
 }
 
 float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap_deg, int rotation_fitted,
@@ -49,4 +55,19 @@ float cal_plane_heading_gap_deg(const struct onsite_params *p, const vec3f_t *ma
     float gap = 360.0f;
     (void)cal_plane_coverage_pct(&ident, level, n, &gap);
     return gap;
+}
+
+float cal_plane_deviation_predict_max_deg(float rms_deg, int n, float point_noise_deg)
+{
+    const int np = (n >= 5) ? 5 : 4;
+    if (n <= np || !isfinite(rms_deg)) {
+        return NAN;
+    }
+    /* σ of one heading: the points' own noise, with a misfit only where the residual
+     * shows one (cal_predict_noise_ut returns it on the residual's footing). */
+    float r = cal_predict_noise_ut(rms_deg, n, np, point_noise_deg);
+    float sigma = r * sqrtf((float)n / (float)(n - np));
+    /* The curve's error, mean over headings np/n of σ² (the hat matrix's trace), and the
+     * reading's own noise, σ² again. */
+    return CAL_PREDICT_MAX_FACTOR * sigma * sqrtf((float)np / (float)n + 1.0f);
 }

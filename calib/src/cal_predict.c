@@ -113,6 +113,29 @@ static void normal_of_points(const float *p, int sphere_model, const vec3f_t *m_
     }
 }
 
+/* One-sided 99 % point of χ²(k)/k (Wilson-Hilferty; within 1 % of the table for k ≥ 2). */
+static float chi2_99_per_dof(int k)
+{
+    const float z99 = 2.3263f;
+    float v = 2.0f / (9.0f * (float)k);
+    float c = 1.0f - v + z99 * sqrtf(v);
+    return c * c * c;
+}
+
+float cal_predict_noise_ut(float residual_rms_ut, int n, int np, float point_noise_ut)
+{
+    if (!(point_noise_ut > 0.0f) || !isfinite(point_noise_ut) || n <= np) {
+        return residual_rms_ut;
+    }
+    const int dof = n - np;
+    const float to_sigma2 = (float)n / (float)dof;          /* the predictor's correction */
+    const float s2 = residual_rms_ut * residual_rms_ut * to_sigma2;
+    const float p2 = point_noise_ut * point_noise_ut;
+    /* Misfit: only what the residual shows beyond what noise alone reaches at 99 %. */
+    const float misfit2 = fmaxf(s2 - chi2_99_per_dof(dof) * p2, 0.0f);
+    return sqrtf((p2 + misfit2) / to_sigma2);
+}
+
 int cal_predict_space_begin_from_normal(struct cal_predict_state *st, const struct ellipsoid_solution *sol,
                                         const float *jtj, int n, float residual_rms_ut, float dip_deg,
                                         int sphere_model)
@@ -173,7 +196,7 @@ int cal_predict_space_begin(struct cal_predict_state *st, const struct ellipsoid
 
 int cal_predict_space_iterate(struct cal_predict_state *st, int max_attitudes)
 {
-    static const float tilts[PREDICT_TILTS][2] = {{0.0f, 0.0f}, {45.0f, 0.0f}, {0.0f, 45.0f}};
+    static const float tilts[PREDICT_TILTS][2] = {{0.0f, 0.0f}, {60.0f, 0.0f}, {0.0f, 60.0f}};
     const int np = st->np, sphere_model = st->sphere;
     const float *p = st->p, *cov = st->cov;
     const float f = st->f, cd = st->cd, sd = st->sd;

@@ -55,6 +55,7 @@ void cal_quality_reset(struct cal_quality *q)
     q->rotation_observed = 0;
     q->heading_error_deg = NAN;
     q->heading_error_max_deg = NAN;
+    q->assumed_error_deg = NAN;
     q->level_only = 0;
     q->hard_iron_only = 0;
 }

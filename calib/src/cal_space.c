@@ -268,14 +268,8 @@ void cal_space_stage_predict_begin(struct cal_space_work *w)
 {
     const struct cal_space_options *opt = w->opt;
     const struct cal_quality *q = &w->out->quality;
-    float noise_ut = q->residual_rms_ut;
-    if (opt->point_noise_ut > 0.0f && isfinite(opt->point_noise_ut)) {
-        /* The predictor corrects the residual for the fit's degrees of freedom; bring the
-         * known per-point noise to the same footing (|r| of a point ~ one axis' noise). */
-        float np = w->use_sphere ? 4.0f : 9.0f;
-        float floor_rms = opt->point_noise_ut * sqrtf(fmaxf((float)w->n - np, 1.0f) / (float)w->n);
-        noise_ut = fmaxf(noise_ut, floor_rms);
-    }
+    /* The known per-point noise, plus a misfit only where the residual shows one. */
+    float noise_ut = cal_predict_noise_ut(q->residual_rms_ut, w->n, w->use_sphere ? 4 : 9, opt->point_noise_ut);
     w->noise_ut = noise_ut;
     w->predict_ok = cal_predict_space_begin(&w->predict, &w->sol, w->mag_ut, w->n, noise_ut, q->dip_deg,
                                             w->use_sphere) == 0;

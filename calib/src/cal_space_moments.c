@@ -157,12 +157,9 @@ void cal_space_moments_stage_predict_begin(struct cal_space_moments_work *w)
     const struct cal_space_options *opt = w->opt;
     const int sphere = w->use_sphere;
     w->dip_for_error = isfinite(q->dip_deg) ? q->dip_deg : 0.0f;
-    float noise_ut = q->residual_rms_ut;
-    if (opt->point_noise_ut > 0.0f && isfinite(opt->point_noise_ut)) {
-        float np = sphere ? 4.0f : 9.0f;
-        float n = (float)w->acc->count;
-        noise_ut = fmaxf(noise_ut, opt->point_noise_ut * sqrtf(fmaxf(n - np, 1.0f) / n));
-    }
+    /* The noise behind the covariance: the points' own noise, plus a misfit only where the
+     * residual shows one (cal_predict_noise_ut). */
+    float noise_ut = cal_predict_noise_ut(q->residual_rms_ut, w->acc->count, sphere ? 4 : 9, opt->point_noise_ut);
     w->noise_ut = noise_ut;
     /* Heading error (1 σ) from the moments' covariance (or the residual-only fallback at
      * the finish). */

@@ -139,7 +139,7 @@ static enum cal_reason deviation_solve(struct cal_session *s)
     }
     /* The headings the curve is fitted to: carrier frame, the field fit (carrier frame too,
      * not yet mapped to the sensor frame) applied. */
-    float field_sum = 0.0f;
+    float field_sum = 0.0f, horiz_sum = 0.0f;
     for (int i = 0; i < p->n; i++) {
         vec3f_t m_carrier_ut = onsite_apply(&s->result.params, p->mag_ut[i]);
         struct attitude att;
@@ -152,6 +152,7 @@ static enum cal_reason deviation_solve(struct cal_session *s)
         }
         measured[i] = att.heading_deg;
         field_sum += vec3f_norm(m_carrier_ut);
+        horiz_sum += hypotf(att.level_mag.x, att.level_mag.y);
     }
     float rms = NAN;
     enum cal_reason why = cal_deviation_fit(measured, s->ref_heading_deg, p->n, &s->deviation, &rms);
@@ -159,6 +160,13 @@ static enum cal_reason deviation_solve(struct cal_session *s)
     q->level_only = 1;
     q->heading_error_deg = rms;
     q->field_ut = p->n ? field_sum / (float)p->n : 0.0f;
+    /* The figure: the curve's error and the reading's noise (cal_plane_predict.h), from the
+     * captures' noise across the horizontal field. */
+    float noise_deg = (p->n > 0 && horiz_sum > 0.0f)
+                          ? DEG_PER_RAD * sqrtf(s->point_var_sum_ut2 / (float)p->n) * (float)p->n / horiz_sum
+                          : 0.0f;
+    q->heading_error_max_deg = cal_plane_deviation_predict_max_deg(rms, p->n, noise_deg);
+    q->assumed_error_deg = 0.0f; /* the curve's A measures the rotation about the vertical */
     return why;
 }
 
@@ -221,6 +229,7 @@ enum cal_reason session_plane_finish(struct cal_session *s, const struct compass
         int deck = (s->mode == ONSITE_PLANE_CIRCLE) && s->deck.used;
         q->heading_error_max_deg = cal_plane_predict_max_deg(q->heading_error_deg, &s->result.params.a, gap,
                                                              deck && s->deck.rotation_fitted, deck);
+        q->assumed_error_deg = cal_plane_assumed_deg(&s->result.params.a, deck && s->deck.rotation_fitted);
     }
     if (why == CAL_OK) {
         carrier_to_sensor_frame(&s->result.params, &model->R_carrier_sensor);

@@ -6,6 +6,7 @@
  *   $PMCL,CAL,END                   → $PMCL,CAL,RESULT,OK,<points>,<rms µT>,<rms %>,<coverage %>,
  *                                     <heading err deg>,<field µT>,<ROT|NOROT>,
  *                                     <ALL_ATTITUDES|HARD_IRON_ONLY|LEVEL_ONLY>
+ *                                     [,<assumed deg>: LEVEL_ONLY only]
  *                                     (PLANE_CIRCLE OK: then $PMCL,CAL,TERMS,<FIT|WMM|ZERO>,
  *                                     <couplings 0-5>,<ROT|NOROT>,<tilt RMS deg>,<tilt max deg>)
  *                                     or $PMCL,CAL,RESULT,FAIL,<reason>,<points>,<rms µT>,
@@ -90,12 +91,18 @@ static void cal_send_result(struct app *app)
         reply_field(&r, "OK");
         reply_field_uint(&r, shown_points);
         field_or_zero(&r, q->residual_rms_ut, 99.999f, 3);
-        field_or_zero(&r, q->residual_pct, 100.0f, 2);
+        /* 99.99: an OK result's residual is a few % at most; the width leaves room for
+         * the LEVEL_ONLY result's last field. */
+        field_or_zero(&r, q->residual_pct, 99.99f, 2);
         field_or_zero(&r, q->coverage_pct, 100.0f, 0);
         field_or_zero(&r, cal_quality_reported_error_deg(q), 99.99f, 2);
         field_or_zero(&r, q->field_ut, 999.99f, 2);
         reply_field(&r, q->rotation_observed ? "ROT" : "NOROT");
         reply_field(&r, q->level_only ? "LEVEL_ONLY" : (q->hard_iron_only ? "HARD_IRON_ONLY" : "ALL_ATTITUDES"));
+        if (q->level_only) {
+            /* Appended (docs/protocol.md): the part of the figure that is assumed. */
+            field_or_zero(&r, q->assumed_error_deg, 9.99f, 2);
+        }
     } else {
         reply_field(&r, "FAIL");
         reply_field(&r, cal_reason_name(q->reason));

@@ -33,6 +33,9 @@
 /* Rotation term alone (deg) for the carrier-frame correction w (its horizontal block). */
 float cal_plane_rotation_term_deg(const mat3f_t *w);
 
+/* The assumed part of the figure (deg): the rotation term, 0 when the deck fitted it. */
+float cal_plane_assumed_deg(const mat3f_t *w, int rotation_fitted);
+
 /* The reported figure (deg) from the fit's 1-σ RMS heading error sigma_deg, the correction
  * w and the largest heading gap of the points (deg, 0..360). rotation_fitted: the rolling
  * deck determined the rotation (it is in sigma_deg then; no assumed term). deck: sigma_deg
@@ -44,5 +47,15 @@ float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap
 /* Largest gap (deg) between the headings of n points (carrier frame, mag_ut/acc_g)
  * through the carrier-frame correction p, levelled. O(n²) compares, n <= 64. */
 float cal_plane_heading_gap_deg(const struct onsite_params *p, const vec3f_t *mag_ut, const vec3f_t *acc_g, int n);
+
+/* The reported figure (deg) of PLANE_POINTS with reference headings: the deviation curve
+ * (cal_deviation.h; 5 terms, 4 from 4 points) fitted to n points with residual RMS rms_deg
+ * carries the rotation about the vertical (its constant A), so nothing is assumed. What is
+ * left is the curve's own error and the reading's noise: CAL_PREDICT_MAX_FACTOR × σ ×
+ * sqrt(p/n + 1), σ from the points' heading noise point_noise_deg (the capture's spread
+ * over the horizontal field; <= 0: unknown) and the residual (cal_predict_noise_ut: the
+ * residual of n − p degrees of freedom alone is a poor estimate of σ). NAN when n <= p.
+ * O(1). */
+float cal_plane_deviation_predict_max_deg(float rms_deg, int n, float point_noise_deg);
 
 #endif /* CALIB_CAL_PLANE_PREDICT_H */

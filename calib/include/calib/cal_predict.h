@@ -51,4 +51,15 @@ float cal_predict_space_finish(const struct cal_predict_state *st);
 float cal_predict_space_heading_error_from_normal_deg(const struct ellipsoid_solution *sol, const float *jtj, int n,
                                                       float residual_rms_ut, float dip_deg, int sphere_model);
 
+/* The residual RMS to give the predictor (the *_begin functions' residual_rms_ut) for a fit
+ * of n points and np parameters whose residual RMS is residual_rms_ut, when each point's
+ * own noise is known (point_noise_ut, per axis, e.g. from the spread of a static capture;
+ * <= 0: unknown, the residual is returned). The residual of n − np degrees of freedom (3
+ * for 12 points and the 9-term ellipsoid) estimates σ poorly: its 1-99 % range is 0.2-2.0 σ.
+ * The point noise has hundreds of degrees of freedom. So σ² = point² + misfit², where the
+ * misfit is only what the residual shows beyond the 99 % point of noise alone:
+ * misfit² = max(0, s² − χ²₉₉(n−np)/(n−np) · point²), s² = rms²·n/(n−np). Returned on the
+ * residual's footing: sqrt(σ²·(n−np)/n). O(1). */
+float cal_predict_noise_ut(float residual_rms_ut, int n, int np, float point_noise_ut);
+
 #endif /* CALIB_CAL_PREDICT_H */

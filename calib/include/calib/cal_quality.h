@@ -50,6 +50,11 @@ struct cal_quality {
      * magnetic fit combined with the rotation step's own error); NAN where not computed
      * (then heading_error_deg is reported). */
     float heading_error_max_deg;
+    /* The part of heading_error_max_deg that is an assumption, not a measurement (deg):
+     * plane modes without reference headings, the allowance for the rotation about the
+     * vertical that level data cannot see (cal_plane_predict.h); 0 where everything was
+     * measured; NAN where not computed. Sent after the model in a LEVEL_ONLY RESULT. */
+    float assumed_error_deg;
     int level_only;              /* 1: plane mode, correct only near level */
     int hard_iron_only;          /* 1: the reduced (sphere) model was chosen: no soft iron */
 };
