@@ -26,6 +26,7 @@ Exit 1 when --min-share is given and not met.
 import argparse
 import csv
 import json
+import math
 import os
 import random
 import subprocess
@@ -133,6 +134,7 @@ def main():
     a = ap.parse_args()
     rng = random.Random(a.seed)
     ratios, inside, refused = [], 0, 0
+    inside_measured, with_assumed = 0, 0
     details = open(a.details, "w") if a.details else None
     for i in range(a.cases):
         # Plane modes: dip to ±70° (a level turn needs a horizontal field).
@@ -146,6 +148,13 @@ def main():
             continue
         p, m = pm
         ok = 0.5 * p - 0.02 <= m <= 1.5 * p + 0.02
+        # LEVEL_ONLY results append the assumed part of the figure: judge the measured part
+        # alone as well (what the figure would be if the assumption were dropped).
+        fields = res.split("*")[0].split(",")
+        if len(fields) > 12:
+            with_assumed += 1
+            pm_only = math.sqrt(max(p * p - float(fields[12]) ** 2, 0.0))
+            inside_measured += 0.5 * pm_only - 0.02 <= m <= 1.5 * pm_only + 0.02
         if details:
             details.write(json.dumps(dict(case, index=i, predicted=p, measured=m, inside=ok, result=res.strip())) + "\n")
         inside += ok
@@ -158,12 +167,15 @@ def main():
     srt = sorted(ratios)
     q = (lambda f: srt[min(judged - 1, int(f * judged))]) if judged else (lambda f: float("nan"))
     summary = {"mode": a.mode, "iron": a.iron, "cases": a.cases, "judged": judged, "refused": refused, "inside_share": share,
+               "inside_share_measured_part": inside_measured / with_assumed if with_assumed else None,
                "ratio_p5": q(0.05), "ratio_median": q(0.5), "ratio_p95": q(0.95),
                "ratio_min": srt[0] if srt else float("nan"), "ratio_max": srt[-1] if srt else float("nan")}
     print(json.dumps(summary) if a.json else
           f"{judged} judged, {refused} refused: {100 * share:.1f} % inside 0.5-1.5x (+0.02 deg); measured/predicted "
           f"ratio min {summary['ratio_min']:.2f}, 5 % {summary['ratio_p5']:.2f}, median {summary['ratio_median']:.2f}, "
-          f"95 % {summary['ratio_p95']:.2f}, max {summary['ratio_max']:.2f}")
+          f"95 % {summary['ratio_p95']:.2f}, max {summary['ratio_max']:.2f}"
+          + (f"; measured part alone (figure less the assumed): {100 * summary['inside_share_measured_part']:.1f} % inside"
+             if with_assumed else ""))
     if a.min_share is not None and share < a.min_share:
         return 1
     return 0

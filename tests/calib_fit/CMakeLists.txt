@@ -20,3 +20,5 @@ target_compile_options(bench_calib PRIVATE -Wall -Wextra -Werror)
 compass_unit_test(test_calib_model_selection test_model_selection.c ${CALFIT_SUPPORT})
 # Issue 10 part 3: the space solve from the accumulators alone (no retained points).
 compass_unit_test(test_calib_space_moments test_space_moments.c ${CALFIT_SUPPORT})
+# Issue 10 part 2: the noise behind the reported figure, the figure with reference headings.
+compass_unit_test(test_calib_predict_noise test_predict_noise.c)

@@ -105,8 +105,11 @@ replay_test(replay_cal_plane_points --scenario ${SCN}/plane_points_eval.scn --se
     --eval-from 8 --max-heading 0.3)
 # With reference bearings the constant mounting (lubber-line) offset is removed too: the
 # bearings are 2.5° off the compass's own X axis and the output follows the bearings...
+# The curve's constant measures the rotation about the vertical: nothing of the figure is
+# assumed (the LEVEL_ONLY RESULT's last field, issue 10 part 2).
 replay_test(replay_cal_plane_points_reference --scenario ${SCN}/plane_points_eval.scn
-    --session PLANE_POINTS:0:8:ref --ref-offset 2.5 --eval-from 8 --max-heading 0.05)
+    --session PLANE_POINTS:0:8:ref --ref-offset 2.5 --eval-from 8 --max-heading 0.05
+    --expect-reply ",LEVEL_ONLY,0.00*")
 # ... which no field-only calibration can do.
 replay_test(replay_cal_plane_points_offset_needs_reference --scenario ${SCN}/plane_points_eval.scn
     --session PLANE_POINTS:0:8 --ref-offset 2.5 --eval-from 8 --min-heading 2.0)
@@ -158,8 +161,11 @@ replay_test(replay_cal_plane_level_wrong_tilted --scenario ${SCN}/plane_level_ev
 replay_test(replay_cal_plane_deck_sway --scenario ${SCN}/plane_deck_sway.scn
     --session PLANE_CIRCLE:0:2:FAIL-ACCELERATION --expect-reply "$PMCL,CAL,HINT,")
 # The level circle, issue 10's goal: ≤ 0.15°.
+# Its figure keeps the allowance for the rotation it cannot see, and says so: the assumed
+# part 0.025 × the anisotropy of the seed-like horizontal iron (axes 1.0491 / 0.9659 of
+# [[1.045, 0.018], [0.018, 0.97]]: 8.6 %) = 0.12°.
 replay_test(replay_cal_plane_circle_goal --scenario ${SCN_SHARED}/plane_circle.scn --session PLANE_CIRCLE:0:2
-    --eval-from 2 --max-heading 0.15)
+    --eval-from 2 --max-heading 0.15 --expect-reply ",LEVEL_ONLY,0.12*")
 
 # The command line, malformed logs, --state power cycles and corruption, MOVED.
 # Issue 7, defect 2: a missing temperature is never sent as 0.00 °C.
