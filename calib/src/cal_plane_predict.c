@@ -39,6 +39,15 @@ float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap
     return sqrtf(fit * fit + rot * rot);
 }
 
+float cal_plane_points_fit_sigma_deg(float residual_rms_ut, int n, float point_noise_ut, float horiz_ut)
+{
+    if (!(horiz_ut > 0.0f) || !(point_noise_ut > 0.0f)) {
+        return NAN;
+    }
+    const float k = DEG_PER_RAD / horiz_ut;
+    return cal_plane_deviation_predict_max_deg(k * residual_rms_ut, n, k * point_noise_ut) / CAL_PREDICT_MAX_FACTOR;
+}
+
 float cal_plane_heading_gap_deg(const struct onsite_params *p, const vec3f_t *mag_ut, const vec3f_t *acc_g, int n)
 {
     vec3f_t level[CAL_POINT_BUFFER_MAX];

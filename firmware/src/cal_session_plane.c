@@ -227,7 +227,14 @@ enum cal_reason session_plane_finish(struct cal_session *s, const struct compass
         struct cal_quality *q = &s->result.quality;
         float gap = cal_plane_heading_gap_deg(&s->result.params, p->mag_ut, p->acc_g, p->n);
         int deck = (s->mode == ONSITE_PLANE_CIRCLE) && s->deck.used;
-        q->heading_error_max_deg = cal_plane_predict_max_deg(q->heading_error_deg, &s->result.params.a, gap,
+        float fit_deg = q->heading_error_deg;
+        if (s->mode == ONSITE_PLANE_POINTS && p->n > 0) {
+            /* Points: σ from the captures' own noise (cal_plane_predict.h). */
+            float f = cal_plane_points_fit_sigma_deg(q->residual_rms_ut, p->n, sqrtf(s->point_var_sum_ut2 / (float)p->n),
+                                                     q->field_ut /* the 2-D fit's radius: horizontal */);
+            fit_deg = isfinite(f) ? f : fit_deg;
+        }
+        q->heading_error_max_deg = cal_plane_predict_max_deg(fit_deg, &s->result.params.a, gap,
                                                              deck && s->deck.rotation_fitted, deck);
         q->assumed_error_deg = cal_plane_assumed_deg(&s->result.params.a, deck && s->deck.rotation_fitted);
     }

@@ -104,6 +104,19 @@ static void deviation_figure(void **state)
     assert_false(isnan(cal_plane_deviation_predict_max_deg(0.0f, 6, s0)));
 }
 
+/* PLANE_POINTS without references: the 2-D fit's 5 terms leave what the curve's B-E leave;
+ * 0.01 µT of capture noise in a 20 µT horizontal field is 0.02865° of heading. */
+static void plane_points_fit_term(void **state)
+{
+    (void)state;
+    const float noise_ut = 0.01f, horiz_ut = 20.0f, s_deg = 0.01f / 20.0f * 57.29578f;
+    float rms_ut = noise_ut * sqrtf(3.0f / 8.0f);
+    assert_float_equal(cal_plane_points_fit_sigma_deg(rms_ut, 8, noise_ut, horiz_ut),
+                       s_deg * sqrtf(5.0f / 8.0f + 1.0f), 1e-6f);
+    assert_true(isnan(cal_plane_points_fit_sigma_deg(rms_ut, 8, 0.0f, horiz_ut)));
+    assert_true(isnan(cal_plane_points_fit_sigma_deg(rms_ut, 8, noise_ut, 0.0f)));
+}
+
 /* The assumed part of a level figure is the rotation allowance; a fitted rotation has none. */
 static void assumed_part(void **state)
 {
@@ -123,6 +136,7 @@ int main(void)
         cmocka_unit_test(misfit_counts_beyond_noise),
         cmocka_unit_test(pure_noise_rarely_adds_misfit),
         cmocka_unit_test(deviation_figure),
+        cmocka_unit_test(plane_points_fit_term),
         cmocka_unit_test(assumed_part),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -58,4 +58,13 @@ float cal_plane_heading_gap_deg(const struct onsite_params *p, const vec3f_t *ma
  * O(1). */
 float cal_plane_deviation_predict_max_deg(float rms_deg, int n, float point_noise_deg);
 
+/* The fit's term of PLANE_POINTS without references, as a 1-σ figure for
+ * cal_plane_predict_max_deg: the 2-D fit of 5 terms (hard iron, horizontal soft iron)
+ * holds the same information as the deviation curve's B-E and leaves the same error, so
+ * cal_plane_deviation_predict_max_deg() / CAL_PREDICT_MAX_FACTOR, with the field
+ * residual and the captures' noise (µT, per axis) turned into heading through the
+ * horizontal field horiz_ut. NAN when the point noise or the field is not known, or
+ * n <= 5 (then the residual figure stays). O(1). */
+float cal_plane_points_fit_sigma_deg(float residual_rms_ut, int n, float point_noise_ut, float horiz_ut);
+
 #endif /* CALIB_CAL_PLANE_PREDICT_H */
