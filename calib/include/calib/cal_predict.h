@@ -7,7 +7,8 @@
  * ellipsoid to a few nT and still leave a few tenths of a degree of heading error at 45°
  * of tilt. So: Cov(p) = σ²·(JᵀJ)⁻¹ of the geometric fit (p: hard iron and the symmetric
  * soft iron, or hard iron and scale for the sphere), propagated to the heading over a
- * standard set of attitudes (every 30° of heading at level, at 45° pitch and at 45° roll),
+ * standard set of attitudes (every 30° of heading at level, at 60° pitch and at 60° roll:
+ * the ±60° the reported figure speaks for),
  * gives the predicted 1-σ RMS heading error.
  */
 #ifndef CALIB_CAL_PREDICT_H
