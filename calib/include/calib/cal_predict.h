@@ -7,7 +7,8 @@
  * ellipsoid to a few nT and still leave a few tenths of a degree of heading error at 45°
  * of tilt. So: Cov(p) = σ²·(JᵀJ)⁻¹ of the geometric fit (p: hard iron and the symmetric
  * soft iron, or hard iron and scale for the sphere), propagated to the heading over a
- * standard set of attitudes (every 30° of heading at level, at 45° pitch and at 45° roll),
+ * standard set of attitudes (every 30° of heading at level, at 60° pitch and at 60° roll:
+ * the ±60° the reported figure speaks for),
  * gives the predicted 1-σ RMS heading error.
  */
 #ifndef CALIB_CAL_PREDICT_H
@@ -50,5 +51,16 @@ float cal_predict_space_finish(const struct cal_predict_state *st);
  * (ellipsoid_moments_normal). */
 float cal_predict_space_heading_error_from_normal_deg(const struct ellipsoid_solution *sol, const float *jtj, int n,
                                                       float residual_rms_ut, float dip_deg, int sphere_model);
+
+/* The residual RMS to give the predictor (the *_begin functions' residual_rms_ut) for a fit
+ * of n points and np parameters whose residual RMS is residual_rms_ut, when each point's
+ * own noise is known (point_noise_ut, per axis, e.g. from the spread of a static capture;
+ * <= 0: unknown, the residual is returned). The residual of n − np degrees of freedom (3
+ * for 12 points and the 9-term ellipsoid) estimates σ poorly: its 1-99 % range is 0.2-2.0 σ.
+ * The point noise has hundreds of degrees of freedom. So σ² = point² + misfit², where the
+ * misfit is only what the residual shows beyond the 99 % point of noise alone:
+ * misfit² = max(0, s² − χ²₉₉(n−np)/(n−np) · point²), s² = rms²·n/(n−np). Returned on the
+ * residual's footing: sqrt(σ²·(n−np)/n). O(1). */
+float cal_predict_noise_ut(float residual_rms_ut, int n, int np, float point_noise_ut);
 
 #endif /* CALIB_CAL_PREDICT_H */
