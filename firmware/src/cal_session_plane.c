@@ -232,9 +232,11 @@ enum cal_reason session_plane_finish(struct cal_session *s, const struct compass
                                                     s->plane_points.acc_carrier_g, s->plane_points.n);
         int deck = (s->mode == ONSITE_PLANE_CIRCLE) && s->deck.used;
         float fit_deg = q->heading_error_deg;
-        if (s->mode == ONSITE_PLANE_POINTS && p->n > 0) {
+        const int n_points = s->plane_points.n;
+        if (s->mode == ONSITE_PLANE_POINTS && n_points > 0) {
             /* Points: σ from the captures' own noise (cal_plane_predict.h). */
-            float f = cal_plane_points_fit_sigma_deg(q->residual_rms_ut, p->n, sqrtf(s->point_var_sum_ut2 / (float)p->n),
+            float f = cal_plane_points_fit_sigma_deg(q->residual_rms_ut, n_points,
+                                                     sqrtf(s->point_var_sum_ut2 / (float)n_points),
                                                      q->field_ut /* the 2-D fit's radius: horizontal */);
             fit_deg = isfinite(f) ? f : fit_deg;
         }
