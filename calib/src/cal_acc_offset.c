@@ -83,7 +83,7 @@ static float residual_sum(const struct cal_acc_offset_acc *acc, const float b[3]
 static void not_estimated(struct cal_acc_offset_result *out, enum cal_acc_offset_status why)
 {
     out->status = why;
-    out->offset_g = vec3f(0.0f, 0.0f, 0.0f);
+    out->offset_sensor_g = vec3f(0.0f, 0.0f, 0.0f);
 }
 
 void cal_acc_offset_solve(const struct cal_acc_offset_acc *acc, float noise_floor_g,
@@ -152,6 +152,6 @@ void cal_acc_offset_solve(const struct cal_acc_offset_acc *acc, float noise_floo
         not_estimated(out, CAL_ACC_OFFSET_UNCERTAIN);
     } else {
         out->status = CAL_ACC_OFFSET_ESTIMATED;
-        out->offset_g = vec3f(b[0], b[1], b[2]);
+        out->offset_sensor_g = vec3f(b[0], b[1], b[2]);
     }
 }

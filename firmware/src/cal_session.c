@@ -325,9 +325,9 @@ void cal_session_fill_pending_record(struct cal_session *s)
     r->rotation_observed = (uint8_t)(q->rotation_observed ? 1 : 0);
     r->level_only = (uint8_t)(q->level_only ? 1 : 0);
     if (s->mode == ONSITE_SPACE_POINTS && s->acc_offset.status == CAL_ACC_OFFSET_ESTIMATED) {
-        r->acc_offset_g[0] = s->acc_offset.offset_g.x;
-        r->acc_offset_g[1] = s->acc_offset.offset_g.y;
-        r->acc_offset_g[2] = s->acc_offset.offset_g.z;
+        r->acc_offset_g[0] = s->acc_offset.offset_sensor_g.x;
+        r->acc_offset_g[1] = s->acc_offset.offset_sensor_g.y;
+        r->acc_offset_g[2] = s->acc_offset.offset_sensor_g.z;
         r->acc_offset_estimated = 1u;
     }
     if (is_plane_mode(s->mode)) {

@@ -75,7 +75,7 @@ static void space_options(struct cal_session *s)
         cal_space_points_acc_offset_moments(&s->space_points, &gravity);
         cal_acc_offset_solve(&gravity, sqrtf(s->point_acc_var_sum_g2 / (float)n), &s->acc_offset);
         if (s->acc_offset.status == CAL_ACC_OFFSET_ESTIMATED) {
-            opt->acc_offset_g = s->acc_offset.offset_g;
+            opt->acc_offset_g = s->acc_offset.offset_sensor_g;
             opt->acc_offset_std_err_g = s->acc_offset.std_err_g;
         }
     }

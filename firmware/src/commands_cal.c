@@ -64,7 +64,7 @@ static void cal_send_acc_offset(struct app *app)
     reply_field(&r, "ACC");
     if (a->status == CAL_ACC_OFFSET_ESTIMATED) {
         reply_field(&r, "OK");
-        const float b[3] = {a->offset_g.x, a->offset_g.y, a->offset_g.z};
+        const float b[3] = {a->offset_sensor_g.x, a->offset_sensor_g.y, a->offset_sensor_g.z};
         for (int i = 0; i < 3; i++) {
             /* |b| ≤ 20 mg by the solve's own limit */
             reply_field_fixed(&r, fmaxf(-99.999f, fminf(b[i] * 1000.0f, 99.999f)), 3);

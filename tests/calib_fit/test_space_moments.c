@@ -86,12 +86,12 @@ static void one_case_given(unsigned long long seed, double noise_ut, int with_of
     cal_space_options_default(&opt);
     opt.expected_field_ut = (float)d.field_ut;
     if (give_offset) {
-        opt.acc_offset_g = ao.offset_g;
+        opt.acc_offset_g = ao.offset_sensor_g;
         opt.acc_offset_std_err_g = ao.std_err_g;
     }
     struct cal_result res;
     assert_int_equal(cal_space_solve_moments(&acc, &rot.h, &opt, 100.0f, &res), CAL_OK);
-    const float bo[3] = {ao.offset_g.x, ao.offset_g.y, ao.offset_g.z};
+    const float bo[3] = {ao.offset_sensor_g.x, ao.offset_sensor_g.y, ao.offset_sensor_g.z};
     for (int k = 0; k < 3; k++) {
         w->worst_offset_g = fmax(w->worst_offset_g, fabs(bo[k] - off[k]));
     }

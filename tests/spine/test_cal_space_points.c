@@ -185,7 +185,7 @@ static void test_points_steps_equal_one_go(void **state)
     opt.min_points = CAL_SPACE_POINTS_MIN;
     opt.point_noise_ut = sqrtf(copy.point_var_sum_ut2 / 20.0f);
     if (off.status == CAL_ACC_OFFSET_ESTIMATED) {
-        opt.acc_offset_g = off.offset_g;
+        opt.acc_offset_g = off.offset_sensor_g;
         opt.acc_offset_std_err_g = off.std_err_g;
     }
     struct cal_result want;

@@ -63,9 +63,9 @@ static void test_offset_recovered_from_varied_points(void **state)
         fold(&acc, truth[k], 0.0f, 0);
         cal_acc_offset_solve(&acc, 0.0f, &res);
         assert_int_equal(res.status, CAL_ACC_OFFSET_ESTIMATED);
-        assert_true(fabsf(res.offset_g.x - truth[k].x) < 2e-6f);
-        assert_true(fabsf(res.offset_g.y - truth[k].y) < 2e-6f);
-        assert_true(fabsf(res.offset_g.z - truth[k].z) < 2e-6f);
+        assert_true(fabsf(res.offset_sensor_g.x - truth[k].x) < 2e-6f);
+        assert_true(fabsf(res.offset_sensor_g.y - truth[k].y) < 2e-6f);
+        assert_true(fabsf(res.offset_sensor_g.z - truth[k].z) < 2e-6f);
         assert_true(res.span > CAL_ACC_OFFSET_MIN_SPAN);
         assert_true(res.residual_rms_g < 2e-6f);
     }
@@ -76,7 +76,7 @@ static void test_offset_recovered_from_varied_points(void **state)
     cal_acc_offset_solve(&acc, 1.7e-5f, &res);
     assert_int_equal(res.status, CAL_ACC_OFFSET_ESTIMATED);
     assert_true(res.std_err_g > 5e-6f && res.std_err_g < 1e-4f);
-    assert_true(vec3f_norm(vec3f_sub(res.offset_g, truth[0])) < 4.0f * res.std_err_g);
+    assert_true(vec3f_norm(vec3f_sub(res.offset_sensor_g, truth[0])) < 4.0f * res.std_err_g);
 }
 
 static void test_offset_not_estimated_when_geometry_or_data_forbid(void **state)
@@ -88,7 +88,7 @@ static void test_offset_not_estimated_when_geometry_or_data_forbid(void **state)
     fold(&acc, vec3f(0.001f, 0.001f, 0.001f), 1e-5f, 1);
     cal_acc_offset_solve(&acc, 0.0f, &res);
     assert_int_equal(res.status, CAL_ACC_OFFSET_NARROW);
-    assert_true(res.offset_g.x == 0.0f && res.offset_g.y == 0.0f && res.offset_g.z == 0.0f);
+    assert_true(res.offset_sensor_g.x == 0.0f && res.offset_sensor_g.y == 0.0f && res.offset_sensor_g.z == 0.0f);
     /* Too few points. */
     cal_acc_offset_init(&acc);
     for (int i = 0; i < CAL_ACC_OFFSET_MIN_POINTS - 1; i++) {

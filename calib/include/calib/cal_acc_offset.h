@@ -53,7 +53,7 @@ enum cal_acc_offset_status {
 
 struct cal_acc_offset_result {
     enum cal_acc_offset_status status;
-    vec3f_t offset_g;      /* b: corrected = a − b (zero unless ESTIMATED) */
+    vec3f_t offset_sensor_g; /* b, sensor frame: corrected = a − b (zero unless ESTIMATED) */
     float span;            /* smallest eigenvalue of (1/n)·Σ(a − b)(a − b)ᵀ */
     float std_err_g;       /* 1-σ error of b along the weakest axis */
     float residual_rms_g;  /* RMS of |a_i − b| − 1 */
@@ -66,7 +66,7 @@ void cal_acc_offset_init(struct cal_acc_offset_acc *acc);
 int cal_acc_offset_add(struct cal_acc_offset_acc *acc, vec3f_t acc_g);
 /* Estimate b. noise_floor_g: known 1-σ noise of one point's length (≥ 0; the residual of
  * few points underestimates it). O(1): 4 Gauss-Newton steps on 3x3 systems, one 3x3
- * eigen-solve. Always fills *out; out->offset_g is zero unless ESTIMATED. */
+ * eigen-solve. Always fills *out; out->offset_sensor_g is zero unless ESTIMATED. */
 void cal_acc_offset_solve(const struct cal_acc_offset_acc *acc, float noise_floor_g,
                           struct cal_acc_offset_result *out);
 
