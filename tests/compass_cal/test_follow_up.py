@@ -92,4 +92,10 @@ def test_plane_circle_on_a_rolling_deck_shows_the_terms(compass_sim, run_tool, t
     assert abs(got["tilt_max_deg"] - float(f[7])) <= 0.3
     assert 6.0 <= got["tilt_rms_deg"] <= 10.0 and got["tilt_max_deg"] <= 11.7  # hypot(10, 6) = 11.66
     assert "vertical hard iron determined by the turn's tilts; 5 of 5" in p.stdout
+    # The RESULT's appended field: the deck measured the rotation, so nothing is assumed,
+    # as on compass-sim's own wire.
+    wire = wire_sentence(ref, "$PMCL,CAL,RESULT,")
+    assert wire[-2] == "LEVEL_ONLY" and float(wire[-1]) == 0.0
+    assert doc["result"]["assumed_heading_err_deg"] == 0.0
+    assert "(all of it measured)" in p.stdout
     assert doc["acc_share"] is None

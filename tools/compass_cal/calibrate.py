@@ -321,12 +321,23 @@ def _ask_save(args, screen):
     return ans in ("y", "yes")
 
 
+def _assumed_text(res):
+    """LEVEL_ONLY results: how much of the figure is assumed, not measured (docs/protocol.md)."""
+    a = res.get("assumed_heading_err_deg")
+    if not isinstance(a, (int, float)):
+        return ""
+    if a == 0:
+        return " (all of it measured)"
+    return (f" (of which {a:.2f}° is assumed: the rotation about the vertical a level turn "
+            f"cannot see; reference headings or a rolling deck measure it)")
+
+
 def describe_result(res, hint):
     if res.get("status") == "OK":
         return (f"RESULT OK: {res['points']} points, residual {res['rms_uT']:.3f} µT "
                 f"({res['rms_pct']:.2f} %), coverage {res['coverage_pct']} %, predicted heading "
                 f"error {res['pred_heading_err_deg']:.2f}°, field {res['field_uT']:.2f} µT, "
-                f"{res['rotation']}, model {res['model']}")
+                f"{res['rotation']}, model {res['model']}" + _assumed_text(res))
     text = (f"RESULT FAIL: {res.get('reason')} ({res.get('points')} points, residual "
             f"{res.get('rms_uT')} µT, coverage {res.get('coverage_pct')} %)")
     if hint:

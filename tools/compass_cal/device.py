@@ -9,7 +9,7 @@ from .link import LinkError
 _LEN = {"HDG": 29, "HDT": 20, "HDM": 20, "XDR": 44, "HPR": 43, "RAW": 82, "TMP": 28}
 
 OK_FIELDS = ["status", "points", "rms_uT", "rms_pct", "coverage_pct", "pred_heading_err_deg",
-             "field_uT", "rotation", "model"]
+             "field_uT", "rotation", "model", "assumed_heading_err_deg"]
 FAIL_FIELDS = ["status", "reason", "points", "rms_uT", "coverage_pct", "pred_heading_err_deg"]
 
 
