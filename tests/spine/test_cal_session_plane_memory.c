@@ -1,7 +1,7 @@
 /* Issue 10 part 3, the plane modes: session state without a point buffer in PLANE_CIRCLE,
  * a small bounded one in PLANE_POINTS.
  * - sizes per mode, from sizeof/offsetof (printed for docs/calibration.md "Memory"), each
- *   plane mode within 1 KB (with the rotation moments in their 12-column form);
+ *   plane mode within 1 KB (the rotation moments are their 12-column continuous form);
  * - PLANE_POINTS refuses the capture beyond CAL_PLANE_POINTS_MAX;
  * - PLANE_CIRCLE's disturbance reference from the moments equals the mean corrected field
  *   and dip of every sample taken through the pending model one by one (what the reference
@@ -32,15 +32,6 @@ static size_t header_bytes(void)
            (offsetof(struct cal_session, acc) - offsetof(struct cal_session, point_var_sum_ut2));
 }
 
-/* cal_rotation_acc in its 12-column continuous form (what the rolling deck needs): the
- * static 21-column storage taken out. */
-static size_t rot_acc_12_bytes(void)
-{
-    const size_t packed_12 = CAL_ROTATION_ACC_TERMS * (CAL_ROTATION_ACC_TERMS + 1) / 2;
-    return sizeof(struct cal_rotation_acc) -
-           sizeof(float) * ((CAL_ROTATION_ACC_PACKED - packed_12) + (CAL_ROTATION_ACC_TERMS_STATIC - CAL_ROTATION_ACC_TERMS));
-}
-
 static size_t circle_branch_bytes(void)
 {
     return offsetof(struct cal_session, hz_est) + sizeof(struct cal_deck_hz_est) -
@@ -52,21 +43,19 @@ static void sizes_per_plane_mode(void **state)
     (void)state;
     const size_t head = header_bytes();
     const size_t circle = head + sizeof(struct ellipsoid_acc) + sizeof(struct cal_rotation_acc) + circle_branch_bytes();
-    const size_t circle_12 = circle - sizeof(struct cal_rotation_acc) + rot_acc_12_bytes();
     const size_t points = head + sizeof(struct cal_capture) + sizeof(struct cal_plane_point_set);
     print_message("struct cal_session %zu B; header+counters %zu, capture %zu, solve job %zu, result part %zu "
                   "(cal_result %zu, deviation %zu, deck %zu, pending %zu)\n",
                   sizeof(struct cal_session), head, sizeof(struct cal_capture), sizeof(struct cal_solve_job),
                   sizeof(struct cal_session) - offsetof(struct cal_session, result), sizeof(struct cal_result),
                   sizeof(struct deviation_params), sizeof(struct cal_deck_info), sizeof(struct onsite_record));
-    print_message("PLANE_CIRCLE: %zu B (ellipsoid %zu, rot_acc %zu [12-column form %zu], ellipse %zu, tracker %zu, "
-                  "level sums %zu, hz %zu) = %zu B with the 12-column rot_acc\n",
-                  circle, sizeof(struct ellipsoid_acc), sizeof(struct cal_rotation_acc), rot_acc_12_bytes(),
-                  sizeof(struct ellipse_acc), sizeof(struct cal_circle_tracker), sizeof(struct cal_plane_level_acc),
-                  sizeof(struct cal_deck_hz_est), circle_12);
+    print_message("PLANE_CIRCLE: %zu B (ellipsoid %zu, 12-column rotation moments %zu, ellipse %zu, tracker %zu, "
+                  "level sums %zu, hz %zu)\n",
+                  circle, sizeof(struct ellipsoid_acc), sizeof(struct cal_rotation_acc), sizeof(struct ellipse_acc),
+                  sizeof(struct cal_circle_tracker), sizeof(struct cal_plane_level_acc), sizeof(struct cal_deck_hz_est));
     print_message("PLANE_POINTS: %zu B (capture %zu, %d points %zu)\n", points, sizeof(struct cal_capture),
                   CAL_PLANE_POINTS_MAX, sizeof(struct cal_plane_point_set));
-    assert_true(circle_12 <= 1024u);
+    assert_true(circle <= 1024u);
     assert_true(points <= 1024u);
     /* The circle's branch holds no point: a handful of accumulators only. */
     assert_true(circle_branch_bytes() < 300u);
