@@ -8,6 +8,7 @@ reported figure. Issue 10's goal: measured within 0.5x..1.5x of the figure (+0.0
     prediction_distribution.py --sim SIM --gen GEN --scenarios DIR [--cases N] [--seed S]
         [--mode SPACE_POINTS|SPACE_ROTATION|PLANE_DECK|PLANE_CIRCLE|PLANE_POINTS]
         [--iron general|symmetric] [--ref] [--min-share 0.95] [--json] [--details FILE]
+        [--cmd '$PMCL,SET,FILTER,0' ...]
 
 Plane modes (issue 10 part 2): PLANE_DECK is a full turn on a deck rolling ±10° / pitching
 ±6° (random frequencies 0.1-0.2 Hz), judged on sweeps within ±10° of level; PLANE_CIRCLE
@@ -95,6 +96,8 @@ def run_case(a, case, tmp):
            "--gen", a.gen, "--scenario", scn, "--session", session, "--keep", tmp]
     for k in ("hard_iron", "soft_iron", "field", "noise", "seed"):
         cmd += ["--set", f"{k}={case[k]}"]
+    for c in a.cmd or []:
+        cmd += ["--cmd", c]
     r = subprocess.run(cmd, capture_output=True, text=True)
     res = next((l.split(" ", 1)[1] for l in open(os.path.join(tmp, "out.txt")) if "$PMCL,CAL,RESULT," in l), "")
     f = res.split("*")[0].split(",")
@@ -129,6 +132,9 @@ def main():
     ap.add_argument("--iron", default="general", choices=["general", "symmetric"])
     ap.add_argument("--ref", action="store_true")
     ap.add_argument("--details")
+    ap.add_argument("--cmd", action="append",
+                    help="a command sent before the data (e.g. '$PMCL,SET,FILTER,0': the output as the "
+                         "interval mean, without the estimator's settling after each move)")
     ap.add_argument("--min-share", type=float)
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
@@ -153,10 +159,17 @@ def main():
         fields = res.split("*")[0].split(",")
         if len(fields) > 12:
             with_assumed += 1
-            pm_only = math.sqrt(max(p * p - float(fields[12]) ** 2, 0.0))
-            inside_measured += 0.5 * pm_only - 0.02 <= m <= 1.5 * pm_only + 0.02
+            # Both fields are printed to 0.01: the measured part lies between what the
+            # roundings allow (a figure of 0.22 with 0.22 assumed may hold 0.07 measured).
+            asm = float(fields[12])
+            lo = math.sqrt(max((p - 0.005) ** 2 - (asm + 0.005) ** 2, 0.0))
+            hi = math.sqrt(max((p + 0.005) ** 2 - max(asm - 0.005, 0.0) ** 2, 0.0))
+            inside_measured += 0.5 * lo - 0.02 <= m <= 1.5 * hi + 0.02
         if details:
-            details.write(json.dumps(dict(case, index=i, predicted=p, measured=m, inside=ok, result=res.strip())) + "\n")
+            details.write(json.dumps(dict(case, index=i, predicted=p, measured=m, inside=ok, result=res.strip(),
+                                          measured_part_inside=bool(len(fields) > 12 and
+                                                                    0.5 * lo - 0.02 <= m <= 1.5 * hi + 0.02)))
+                          + "\n")
         inside += ok
         ratios.append(m / p if p > 0 else float("inf"))
         if not a.json:

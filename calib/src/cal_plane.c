@@ -290,10 +290,11 @@ enum cal_reason cal_plane_circle_solve(const struct ellipse_acc *acc, const stru
     if (!(turn->gap_deg <= opt->circle_max_gap_deg)) {
         return fail(out, CAL_FAIL_POOR_COVERAGE);
     }
-    /* The residual from the moments, over every sample; the heading figure keeps the point
-     * count it was measured with (CAL_PLANE_CIRCLE_FIGURE_POINTS). */
-    const int n_figure = (acc->count < CAL_PLANE_CIRCLE_FIGURE_POINTS) ? acc->count : CAL_PLANE_CIRCLE_FIGURE_POINTS;
-    return finish(&sol, cal_ellipse_residual_rms_ut(acc, &sol), turn->mean_vert_ut, n_figure, 5, opt, out);
+    /* The residual from the moments, over every sample; the fit's heading figure counts
+     * every sample too: the sensor noise is white at the sample rate, so each sample is an
+     * independent observation (σ² p/N over the turn, cal_plane_predict.h). The reading's
+     * own noise is the session's to add (cal_plane_reading_sigma_deg). */
+    return finish(&sol, cal_ellipse_residual_rms_ut(acc, &sol), turn->mean_vert_ut, acc->count, 5, opt, out);
 }
 
 /* Circle through >= 4 points: x² + y² + D x + E y + F = 0 by least squares (centred). */

@@ -80,3 +80,14 @@ float cal_plane_deviation_predict_max_deg(float rms_deg, int n, float point_nois
      * reading's own noise, σ² again. */
     return CAL_PREDICT_MAX_FACTOR * sigma * sqrtf((float)np / (float)n + 1.0f);
 }
+
+float cal_plane_reading_sigma_deg(float noise_ut, float horiz_ut, float samples_per_reading)
+{
+    if (!(horiz_ut > 0.0f) || !(noise_ut >= 0.0f) || !isfinite(noise_ut) || !(samples_per_reading >= 1.0f) ||
+        !isfinite(samples_per_reading)) {
+        return NAN;
+    }
+    /* Per-axis noise σ moves the direction of a field of magnitude H by σ/H rad (its
+     * tangential component); the reading's mean of n samples by σ/(H·√n). */
+    return DEG_PER_RAD * noise_ut / (horiz_ut * sqrtf(samples_per_reading));
+}

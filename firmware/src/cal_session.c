@@ -225,7 +225,7 @@ enum cal_event cal_session_sample(struct cal_session *s, uint64_t t_us, const st
     if (s->mode == ONSITE_SPACE_ROTATION) {
         rotation_sample(s, t_us, mag_sensor_ut, acc_sensor_g);
     } else if (s->mode == ONSITE_PLANE_CIRCLE) {
-        if (session_plane_circle_sample(s, r, model)) {
+        if (session_plane_circle_sample(s, t_us, r, model)) {
             cal_solve_job_start(s);   /* the main loop steps it; CAL_EVENT_SOLVED at the end */
             return CAL_EVENT_AUTO_END;
         }

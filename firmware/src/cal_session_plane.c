@@ -9,9 +9,14 @@
 #include "calib/cal_plane_predict.h"
 
 
-int session_plane_circle_sample(struct cal_session *s, const struct compass_reading *r,
+int session_plane_circle_sample(struct cal_session *s, uint64_t t_us, const struct compass_reading *r,
                                 const struct compass_model *model)
 {
+    if (s->circle_timed == 0u) {
+        s->circle_first_us = t_us;
+    }
+    s->circle_last_us = t_us;
+    s->circle_timed++;
     /* Plane calibrations work in the carrier frame on the field they are to correct: the
      * chain without the active on-site correction. */
     struct compass_reading u;
@@ -212,6 +217,16 @@ int session_plane_deck_predict(struct cal_session *s, int attitudes)
     return cal_plane_deck_predict(&s->job.deck, attitudes);
 }
 
+/* Samples in one POINT capture's time at the turn's sample rate; NAN when not known. */
+static float circle_samples_per_reading(const struct cal_session *s)
+{
+    if (s->circle_timed < 2u || !(s->circle_last_us > s->circle_first_us)) {
+        return NAN;
+    }
+    const float span_s = (float)(s->circle_last_us - s->circle_first_us) * 1e-6f;
+    return (float)(s->circle_timed - 1u) / span_s * ((float)CAL_POINT_CAPTURE_US * 1e-6f);
+}
+
 enum cal_reason session_plane_finish(struct cal_session *s, const struct compass_model *model)
 {
     enum cal_reason why = s->job.plane_why;
@@ -239,6 +254,11 @@ enum cal_reason session_plane_finish(struct cal_session *s, const struct compass
                                                      sqrtf(s->point_var_sum_ut2 / (float)n_points),
                                                      q->field_ut /* the 2-D fit's radius: horizontal */);
             fit_deg = isfinite(f) ? f : fit_deg;
+        }
+        if (s->mode == ONSITE_PLANE_CIRCLE && !deck) {
+            /* Level turn: the fit's σ²·5/N and one reading's own noise (cal_plane_predict.h). */
+            float r = cal_plane_reading_sigma_deg(q->residual_rms_ut, q->field_ut, circle_samples_per_reading(s));
+            fit_deg = isfinite(r) ? hypotf(fit_deg, r) : fit_deg;
         }
         q->heading_error_max_deg = cal_plane_predict_max_deg(fit_deg, &s->result.params.a, gap,
                                                              deck && s->deck.rotation_fitted, deck);

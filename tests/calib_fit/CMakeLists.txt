@@ -24,3 +24,5 @@ compass_unit_test(test_calib_model_selection test_model_selection.c ${CALFIT_SUP
 compass_unit_test(test_calib_space_moments test_space_moments.c ${CALFIT_SUPPORT})
 # Issue 10 part 2: the noise behind the reported figure, the figure with reference headings.
 compass_unit_test(test_calib_predict_noise test_predict_noise.c)
+# Issue 10 part 2: the level plane figure's fit and reading terms.
+compass_unit_test(test_calib_plane_level_figure test_plane_level_figure.c)

@@ -101,11 +101,6 @@ void cal_plane_options_default(struct cal_plane_options *opt);
 float cal_plane_coverage_pct(const struct ellipse_solution *sol, const vec3f_t *level_ut, int n,
                              float *max_gap_deg);
 
-/* The point count the PLANE_CIRCLE heading figure (cal_heading_error_from_residual_deg) is
- * taken with: the 64 retained points it was measured with before the circle kept none (the
- * samples of a turn are not independent; issue 10 part 3, docs/benchmarks.md). */
-#define CAL_PLANE_CIRCLE_FIGURE_POINTS 64
-
 /* PLANE_CIRCLE solve from O(1) state: acc holds every accepted sample; turn the tracker's
  * largest tilt, heading gap and coverage, and the mean vertical (cal_plane_turn.h). The
  * residual comes from the moments. Returns out->quality.reason: CAL_OK, TOO_FEW_POINTS

@@ -70,4 +70,14 @@ float cal_plane_deviation_predict_max_deg(float rms_deg, int n, float point_nois
  * n <= 5 (then the residual figure stays). O(1). */
 float cal_plane_points_fit_sigma_deg(float residual_rms_ut, int n, float point_noise_ut, float horiz_ut);
 
+/* The heading noise (deg, 1 σ) of one static reading on a level turn's calibration: the
+ * samples' per-axis noise noise_ut (the fit's residual over the turn's samples: the noise
+ * about a fitted ellipse) across the horizontal field horiz_ut, averaged over the
+ * samples_per_reading of one reading (a POINT capture's worth at the turn's sample rate,
+ * the reading PLANE_POINTS' figure counts with its captures' noise: "σ² again" in
+ * cal_plane_deviation_predict_max_deg). What the user reads back includes it as much as
+ * the fit's own error; the fit's 5 terms over N samples add σ²·5/N to it. NAN when the
+ * field or the noise is not finite/positive or samples_per_reading < 1. O(1). */
+float cal_plane_reading_sigma_deg(float noise_ut, float horiz_ut, float samples_per_reading);
+
 #endif /* CALIB_CAL_PLANE_PREDICT_H */

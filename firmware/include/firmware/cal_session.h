@@ -182,6 +182,10 @@ struct cal_session {
                 struct cal_circle_tracker tracker;
                 struct cal_plane_level_acc level_acc;
                 struct cal_deck_hz_est hz_est;     /* running hz of a rolling turn */
+                /* The turn's first and latest sample times and sample count: its sample
+                 * rate, for the reading term of the figure (cal_plane_predict.h). */
+                uint64_t circle_first_us, circle_last_us;
+                uint32_t circle_timed;
             };
             struct cal_plane_point_set plane_points;
         };

@@ -11,7 +11,7 @@
 #include "firmware/cal_session.h"
 
 /* One plane-circle sample. Returns 1 when the full turn is complete (auto END). */
-int session_plane_circle_sample(struct cal_session *s, const struct compass_reading *r,
+int session_plane_circle_sample(struct cal_session *s, uint64_t t_us, const struct compass_reading *r,
                                 const struct compass_model *model);
 /* Solve a plane session into s->result (parameters in the sensor frame): all at once, or
  * in the solve job's stages (cal_solve_job.c), which are this sequence:
