@@ -32,9 +32,11 @@ static size_t header_bytes(void)
            (offsetof(struct cal_session, acc) - offsetof(struct cal_session, point_var_sum_ut2));
 }
 
+/* From the circle part's first member to the end of its last (circle_timed: keep it last
+ * in cal_session.h, or move this end marker with it). */
 static size_t circle_branch_bytes(void)
 {
-    return offsetof(struct cal_session, hz_est) + sizeof(struct cal_deck_hz_est) -
+    return offsetof(struct cal_session, circle_timed) + sizeof(((struct cal_session *)0)->circle_timed) -
            offsetof(struct cal_session, plane_acc);
 }
 
@@ -50,9 +52,10 @@ static void sizes_per_plane_mode(void **state)
                   sizeof(struct cal_session) - offsetof(struct cal_session, result), sizeof(struct cal_result),
                   sizeof(struct deviation_params), sizeof(struct cal_deck_info), sizeof(struct onsite_record));
     print_message("PLANE_CIRCLE: %zu B (ellipsoid %zu, 12-column rotation moments %zu, ellipse %zu, tracker %zu, "
-                  "level sums %zu, hz %zu)\n",
+                  "level sums %zu, hz %zu, turn timing %zu)\n",
                   circle, sizeof(struct ellipsoid_acc), sizeof(struct cal_rotation_acc), sizeof(struct ellipse_acc),
-                  sizeof(struct cal_circle_tracker), sizeof(struct cal_plane_level_acc), sizeof(struct cal_deck_hz_est));
+                  sizeof(struct cal_circle_tracker), sizeof(struct cal_plane_level_acc), sizeof(struct cal_deck_hz_est),
+                  offsetof(struct cal_session, circle_timed) + sizeof(uint32_t) - offsetof(struct cal_session, circle_first_us));
     print_message("PLANE_POINTS: %zu B (capture %zu, %d points %zu)\n", points, sizeof(struct cal_capture),
                   CAL_PLANE_POINTS_MAX, sizeof(struct cal_plane_point_set));
     assert_true(circle <= 1024u);
