@@ -4,6 +4,7 @@
 #include "calib/attitude.h"
 #include "calib/cal_coverage.h"
 #include "calib/cal_plane.h"
+#include "calib/cal_plane_predict.h"
 #include "calib/cal_plane_turn.h"
 #include "calib/linalg.h"
 
@@ -471,6 +472,13 @@ static int hold_decision(struct cal_plane_deck_work *w)
         }
     }
     if (hold) {
+        /* The free solution, the figure's reference (cal_plane_deck.h); a held rotation is
+         * left out (the rotation allowance carries it). */
+        memcpy(w->t_ref, t, sizeof w->t_ref);
+        if (p->rot_w >= HOLD_WEIGHT) {
+            w->t_ref[T_W12] = w->t_ref[T_W21] = 0.5f * (t[T_W12] + t[T_W21]);
+        }
+        w->held_shift = 1;
         /* From the prior again for the held terms (the free solve may have wandered). */
         for (int k = 0; k < NP; k++) {
             if (p->prior_w[k] >= HOLD_WEIGHT) {
@@ -573,6 +581,37 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
     return CAL_OK;
 }
 
+/* The reference solution of the figure's systematic part (cal_plane_deck.h): the free
+ * solution when terms are held (else the solution itself), less the first-order bias of
+ * the dip rows' noise, θ_ref = θ + C·v. The dip residual of a sample carries the field
+ * noise through the vertical row, σ²·|Wᵀg|² ≈ rm²·|W₃|²/|W₃(θ)|² (g ≈ the carrier's z
+ * axis within the deck's tilts, rm the magnitude rows' per-sample RMS: the corrected
+ * field's noise); the sum over n samples, weighted wd² (≈ 1/rd²), adds N(θ) to the
+ * objective, whose minimum moves by −½·C·∇N = −C·v, v = n·(rm·wd)²·W₃/|W₃|² on W31..W33
+ * (C: the weighted rows' covariance, as the figure's). Needs the
+ * covariance (w->cov). */
+static void reference_solution(struct cal_plane_deck_work *w)
+{
+    float rm, rd;
+    block_rms(&w->p, w->t, &rm, &rd);
+    if (!w->held_shift) {
+        memcpy(w->t_ref, w->t, sizeof w->t_ref);
+    }
+    const float w3 = w->t[T_W31] * w->t[T_W31] + w->t[T_W32] * w->t[T_W32] + w->t[T_W33] * w->t[T_W33];
+    /* The triangle's dip weight wd (≈ 1/rd): N is in the weighted sum's units, as C. */
+    const float k = (float)w->p.dip->h.count * (rm * w->p.wd) * (rm * w->p.wd) / w3;
+    if (!(isfinite(k) && k > 0.0f)) {
+        return;   /* no noise to speak of (or none known): the free solution alone */
+    }
+    for (int i = 0; i < NP; i++) {
+        float d = 0.0f;
+        for (int j = T_W31; j <= T_W33; j++) {
+            d += cov_at(w->cov, i, j) * k * w->t[j];
+        }
+        w->t_ref[i] += d;
+    }
+}
+
 __attribute__((noinline)) int cal_plane_deck_predict_begin(struct cal_plane_deck_work *w)
 {
     if (w->phase != CAL_DECK_PHASE_PREDICT_BEGIN) {
@@ -591,8 +630,10 @@ __attribute__((noinline)) int cal_plane_deck_predict_begin(struct cal_plane_deck
     vec3f_t h;
     unpack(&w->p, w->t, &wt, &h);
     w->ss = 0.0f;
+    w->shift_max_deg = 0.0f;
     w->count = 0;
     w->attitude = 0;
+    reference_solution(w);
     /* W⁻¹ after the covariance: it shares the triangle's memory, now read. */
     w->phase = mat3f_inverse(&wt, &w->winv, 1e-6f) ? CAL_DECK_PHASE_PREDICT : CAL_DECK_PHASE_PREDICTED;
     w->sigma_deg = NAN;
@@ -639,6 +680,11 @@ static void predict_attitude(struct cal_plane_deck_work *w, int index)
     }
     w->ss += fmaxf(var, 0.0f);
     w->count++;
+    /* The systematic part: the reported against the reference solution (cal_plane_deck.h). */
+    const float shift = fabsf(angle_wrap_180(heading_with(p, w->t_ref, m, g) - h0));
+    if (isfinite(shift)) {
+        w->shift_max_deg = fmaxf(w->shift_max_deg, shift);
+    }
 }
 
 __attribute__((noinline)) int cal_plane_deck_predict(struct cal_plane_deck_work *w, int attitudes)
@@ -652,7 +698,9 @@ __attribute__((noinline)) int cal_plane_deck_predict(struct cal_plane_deck_work 
     if (w->attitude < CAL_DECK_PREDICT_ATTITUDES) {
         return 1;
     }
-    w->sigma_deg = sqrtf(w->ss / (float)w->count);
+    /* The systematic shift in quadrature with the max figure (cal_plane_deck.h). */
+    const float shift_1sigma = w->shift_max_deg / CAL_PLANE_DECK_MAX_FACTOR;
+    w->sigma_deg = sqrtf(w->ss / (float)w->count + shift_1sigma * shift_1sigma);
     w->phase = CAL_DECK_PHASE_PREDICTED;
     return 0;
 }
@@ -665,6 +713,7 @@ enum cal_reason cal_plane_deck_end(struct cal_plane_deck_work *w)
     struct cal_result *io = w->io;
     struct cal_quality *q = &io->quality;
     w->info->heading_sigma_deg = w->sigma_deg;
+    w->info->shift_deg = w->shift_max_deg;
     onsite_params_from_hard_soft(&io->params, &w->w, w->h);
     io->soft_w = w->w;
     io->hard_iron_ut = w->h;
