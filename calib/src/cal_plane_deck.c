@@ -472,13 +472,6 @@ static int hold_decision(struct cal_plane_deck_work *w)
         }
     }
     if (hold) {
-        /* The free solution, the figure's reference (cal_plane_deck.h); a held rotation is
-         * left out (the rotation allowance carries it). */
-        memcpy(w->t_ref, t, sizeof w->t_ref);
-        if (p->rot_w >= HOLD_WEIGHT) {
-            w->t_ref[T_W12] = w->t_ref[T_W21] = 0.5f * (t[T_W12] + t[T_W21]);
-        }
-        w->held_shift = 1;
         /* From the prior again for the held terms (the free solve may have wandered). */
         for (int k = 0; k < NP; k++) {
             if (p->prior_w[k] >= HOLD_WEIGHT) {
@@ -581,27 +574,24 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
     return CAL_OK;
 }
 
-/* The reference solution of the figure's systematic part (cal_plane_deck.h): the free
- * solution when terms are held (else the solution itself), less the first-order bias of
- * the dip rows' noise, θ_ref = θ + C·v. The dip residual of a sample carries the field
- * noise through the vertical row, σ²·|Wᵀg|² ≈ rm²·|W₃|²/|W₃(θ)|² (g ≈ the carrier's z
- * axis within the deck's tilts, rm the magnitude rows' per-sample RMS: the corrected
- * field's noise); the sum over n samples, weighted wd² (≈ 1/rd²), adds N(θ) to the
- * objective, whose minimum moves by −½·C·∇N = −C·v, v = n·(rm·wd)²·W₃/|W₃|² on W31..W33
- * (C: the weighted rows' covariance, as the figure's). Needs the
- * covariance (w->cov). */
+/* The reference solution of the figure's systematic part (cal_plane_deck.h): the solution
+ * less the first-order bias of the dip rows' noise, θ_ref = θ + C·v. The dip residual of a
+ * sample carries the field noise through the vertical row, σ²·|Wᵀg|² ≈ rm²·|W₃|²/|W₃(θ)|²
+ * (g ≈ the carrier's z axis within the deck's tilts, rm the magnitude rows' per-sample
+ * RMS: the corrected field's noise); the sum over n samples, weighted wd² (≈ 1/rd²), adds
+ * N(θ) to the objective, whose minimum moves by −½·C·∇N = −C·v, v = n·(rm·wd)²·W₃/|W₃|²
+ * on W31..W33 (C: the weighted rows' covariance, as the figure's). Needs the covariance
+ * (w->cov). */
 static void reference_solution(struct cal_plane_deck_work *w)
 {
     float rm, rd;
     block_rms(&w->p, w->t, &rm, &rd);
-    if (!w->held_shift) {
-        memcpy(w->t_ref, w->t, sizeof w->t_ref);
-    }
+    memcpy(w->t_ref, w->t, sizeof w->t_ref);
     const float w3 = w->t[T_W31] * w->t[T_W31] + w->t[T_W32] * w->t[T_W32] + w->t[T_W33] * w->t[T_W33];
     /* The triangle's dip weight wd (≈ 1/rd): N is in the weighted sum's units, as C. */
     const float k = (float)w->p.dip->h.count * (rm * w->p.wd) * (rm * w->p.wd) / w3;
     if (!(isfinite(k) && k > 0.0f)) {
-        return;   /* no noise to speak of (or none known): the free solution alone */
+        return;   /* no noise to speak of (or none known): no shift */
     }
     for (int i = 0; i < NP; i++) {
         float d = 0.0f;

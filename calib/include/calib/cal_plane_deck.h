@@ -95,32 +95,22 @@ struct cal_deck_info {
     float dip_rms;            /* RMS dip residual / field after the fit */
     float heading_sigma_deg;  /* 1-σ RMS heading error from the covariance, level and tilted,
                                * with the systematic shift (below) */
-    float shift_deg;          /* largest heading shift between the solution and the reference
-                               * over the test attitudes (below) */
+    float shift_deg;          /* largest heading shift of the dip rows' noise bias over the
+                               * test attitudes (below) */
 };
-/* The figure's systematic part. The covariance gives the spread about what the fit
- * converges to; two things move that point away from the truth, and the figure adds the
- * largest heading difference s between the solution θ and a reference θ_ref over the
- * test attitudes:
- *   - held terms: the covariance (weak priors) speaks for the joint estimate, whose
- *     posterior mean μ of a held term is not where the solution holds it (p). The held
- *     estimator's error ε = true − p has the posterior second moment
- *         E[εεᵀ | data] = (μ − p)(μ − p)ᵀ + C_hh;
- *     the covariance counts only C_hh. The rest moves the heading by the difference
- *     between the free (first-run) and the held solution (the free terms re-adjusted: to
- *     first order d·(μ − p), d the heading's response to the held terms with the free ones
- *     refitted). θ_ref starts from the free solution;
- *   - the dip rows' noise: their residual gᵀ·W·(m − h) carries the field noise through the
- *     vertical row W₃ (variance σ²·|Wᵀg|²), so the sum of squares rewards a smaller W₃ —
- *     the bias of least squares with noise in the regressors (errors in variables). Its
- *     first-order size is −½·C·∇N with N the noise's share of the weighted sum (the
- *     figure's θ_ref adds it back, reference_solution in the .c). It is ∝ σ², and at a tilt
- *     τ a vertical-scale error k moves the heading by ≈ k·tan(dip)·sin τ: degrees for
- *     200 nT at 60-70° of dip, nothing at 20 nT.
- * It is a systematic shift, not a spread: s is added in quadrature to the max figure, i.e.
- * the 1-σ figure becomes √(σ² + (s / CAL_PLANE_DECK_MAX_FACTOR)²). (The rotation about the
- * vertical, when held, is left out of the free solution: the rotation allowance carries
- * it, cal_plane_predict.h.) O(12²) once, one more heading per test attitude. */
+/* The figure's systematic part: the errors-in-variables bias of the dip rows. The
+ * covariance gives the spread about what the fit converges to, not how far that point is
+ * from the truth. The dip rows' residual gᵀ·W·(m − h) carries the field noise through the
+ * vertical row W₃ (variance σ²·|Wᵀg|²), so their sum of squares rewards a smaller W₃: the
+ * bias of least squares with noise in the regressors. Its first-order size is −½·C·∇N,
+ * N the noise's share of the weighted sum; it is ∝ σ² (nothing at 20 nT), and at a tilt τ
+ * the vertical-scale error k it leaves moves the heading by ≈ k·tan(dip)·sin τ (a degree
+ * and more for 200 nT at 60-70° of dip). The figure takes the largest heading difference s
+ * between the solution θ and θ_ref = θ with the bias removed over the test attitudes; a
+ * systematic shift, not a spread, so in quadrature with the max figure: the 1-σ figure
+ * becomes √(σ² + (s / CAL_PLANE_DECK_MAX_FACTOR)²). (The fit itself is unchanged: removing
+ * the bias from θ is the better fix, not made here.) O(12·3) once, one more heading per
+ * test attitude. */
 
 /* Refine a PLANE_CIRCLE result (io: from cal_plane_circle_solve with the deck's tilt limit,
  * carrier frame, W = [[W2, 0], [0, 1]], h = (h2, hz prior)) with the attitude of every
@@ -135,7 +125,7 @@ struct cal_deck_info {
  * POOR_COVERAGE (gap above max_gap_deg), NUMERICAL, TOO_FEW_POINTS. On failure io keeps
  * its parameters and io->quality.reason is set. A turn with tilt_rms_deg below
  * CAL_DECK_MIN_TILT_RMS_DEG returns CAL_OK with io unchanged and info->used = 0.
- * Stack: the work (792 B on ARM) and one stage's frames; O(iterations · 12²·29). */
+ * Stack: the work (788 B on ARM) and one stage's frames; O(iterations · 12²·29). */
 enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const struct cal_rotation_acc *dip,
                                       const struct cal_plane_turn *turn, int hz_prior_known,
                                       float tilt_rms_deg, float tilt_max_deg, float max_residual_pct,
@@ -208,10 +198,8 @@ struct cal_plane_deck_work {
     vec3f_t h;
     float horiz, vert, horiz_fit, vert_fit, tilt_eval;
     float ss, sigma_deg;
-    /* The figure's systematic part: the reference θ (the first, weak-prior run's with the
-     * held terms free when terms are held: held_shift = 1; then less the dip rows' noise
-     * bias), and the largest heading shift between it and θ over the test attitudes (deg). */
-    int held_shift;
+    /* The figure's systematic part: θ with the dip rows' noise bias removed, and the
+     * largest heading shift between it and θ over the test attitudes (deg). */
     float shift_max_deg;
     float t_ref[CAL_DECK_PARAMS];
     /* The triangle being built; once inverted, the covariance (packed upper triangle) and
