@@ -575,28 +575,49 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
 }
 
 /* The reference solution of the figure's systematic part (cal_plane_deck.h): the solution
- * less the first-order bias of the dip rows' noise, θ_ref = θ + C·v. The dip residual of a
- * sample carries the field noise through the vertical row, σ²·|Wᵀg|² ≈ rm²·|W₃|²/|W₃(θ)|²
- * (g ≈ the carrier's z axis within the deck's tilts, rm the magnitude rows' per-sample
- * RMS: the corrected field's noise); the sum over n samples, weighted wd² (≈ 1/rd²), adds
- * N(θ) to the objective, whose minimum moves by −½·C·∇N = −C·v, v = n·(rm·wd)²·W₃/|W₃|²
- * on W31..W33 (C: the weighted rows' covariance, as the figure's). Needs the covariance
- * (w->cov). */
+ * less the first-order bias of the field noise in both blocks, θ_ref = θ + C·v. A
+ * sample's noise enters the dip residual through the vertical row, σ²·|W₃|² (g ≈ the
+ * carrier's z axis within the deck's tilts), and the magnitude residual through b̂ᵀ·W,
+ * σ²·b̂ᵀWWᵀb̂, on average over the turn σ²·Σᵢ Dᵢ·|Wᵢ|² with D = E[b̂b̂ᵀ] = (cos²dip/2,
+ * cos²dip/2, sin²dip): at high dip mostly the vertical row again. σ² from rm (the magnitude
+ * rows' per-sample RMS: the corrected field's noise). Summed over the samples with the
+ * block weights, the noise adds N(θ) to the objective, whose minimum moves by −½·C·∇N =
+ * −C·v: v on row i of W is (n·(rm·wm)²·Dᵢ/ΣDⱼ|Wⱼ|² + [i = 3]·n·(rm·wd)²/|W₃|²)·Wᵢ (C: the
+ * weighted rows' covariance, as the figure's). Needs the covariance (w->cov). */
 static void reference_solution(struct cal_plane_deck_work *w)
 {
+    static const int rows[3][3] = {{T_W11, T_W12, T_W13}, {T_W21, T_W22, T_W23}, {T_W31, T_W32, T_W33}};
+    const float *t = w->t;
     float rm, rd;
-    block_rms(&w->p, w->t, &rm, &rd);
-    memcpy(w->t_ref, w->t, sizeof w->t_ref);
-    const float w3 = w->t[T_W31] * w->t[T_W31] + w->t[T_W32] * w->t[T_W32] + w->t[T_W33] * w->t[T_W33];
-    /* The triangle's dip weight wd (≈ 1/rd): N is in the weighted sum's units, as C. */
-    const float k = (float)w->p.dip->h.count * (rm * w->p.wd) * (rm * w->p.wd) / w3;
-    if (!(isfinite(k) && k > 0.0f)) {
+    block_rms(&w->p, t, &rm, &rd);
+    memcpy(w->t_ref, t, sizeof w->t_ref);
+    /* E[b̂b̂ᵀ] over the turn (level frame ≈ carrier within the deck's tilts). */
+    const float f2 = w->horiz_fit * w->horiz_fit + w->vert_fit * w->vert_fit;
+    const float s2 = w->vert_fit * w->vert_fit / f2;
+    const float dd[3] = {0.5f * (1.0f - s2), 0.5f * (1.0f - s2), s2};
+    float row_sq[3], tr_d = 0.0f;
+    for (int r = 0; r < 3; r++) {
+        row_sq[r] = t[rows[r][0]] * t[rows[r][0]] + t[rows[r][1]] * t[rows[r][1]] + t[rows[r][2]] * t[rows[r][2]];
+        tr_d += dd[r] * row_sq[r];
+    }
+    /* The triangle's block weights wm, wd (≈ 1/rm, 1/rd): N is in the weighted sum's units,
+     * as C. */
+    const float kd = (float)w->p.dip->h.count * (rm * w->p.wd) * (rm * w->p.wd) / row_sq[2];
+    const float km = (float)w->p.mag->count * (rm * w->p.wm) * (rm * w->p.wm) / tr_d;
+    if (!(isfinite(kd) && isfinite(km) && kd > 0.0f && km > 0.0f)) {
         return;   /* no noise to speak of (or none known): no shift */
+    }
+    float v[NP] = {0};
+    for (int r = 0; r < 3; r++) {
+        for (int c = 0; c < 3; c++) {
+            const int k = rows[r][c];
+            v[k] = (km * dd[r] + ((r == 2) ? kd : 0.0f)) * t[k];
+        }
     }
     for (int i = 0; i < NP; i++) {
         float d = 0.0f;
-        for (int j = T_W31; j <= T_W33; j++) {
-            d += cov_at(w->cov, i, j) * k * w->t[j];
+        for (int k = 0; k < T_HX; k++) {
+            d += cov_at(w->cov, i, k) * v[k];
         }
         w->t_ref[i] += d;
     }

@@ -26,9 +26,12 @@
 
 /* A general 3-D correction A = Rz(rot)·W (W symmetric, with vertical couplings) and a hard
  * iron with a large vertical part. */
+static double deck_dip_deg = 45.6;      /* the field's dip (a test may change it) */
+static double deck_noise_ut = 0.03;     /* magnetometer noise per axis */
+
 static void deck_distortion(struct synth_distortion *d, double rot_deg)
 {
-    synth_identity_distortion(d, 49.8, 45.6);
+    synth_identity_distortion(d, 49.8, deck_dip_deg);
     const double w[3][3] = {{1.06, 0.03, -0.025}, {0.03, 0.95, 0.02}, {-0.025, 0.02, 1.03}};
     const double c = cos(rot_deg * PI / 180.0), s = sin(rot_deg * PI / 180.0);
     const double r[3][3] = {{c, -s, 0.0}, {s, c, 0.0}, {0.0, 0.0, 1.0}};
@@ -89,7 +92,7 @@ static void deck_turn(const struct synth_distortion *d, double roll_deg, double 
         double c[3][3], b[3], g[3], m[3];
         synth_euler_to_c(heading, pitch, roll, c);
         synth_body(d, c, b, g);
-        synth_measure(d, b, 0.03, &rng, m);
+        synth_measure(d, b, deck_noise_ut, &rng, m);
         if (accel_tilt_deg > 0.0) {
             double ex = synth_gauss(&rng) * accel_tilt_deg * PI / 180.0, ey = synth_gauss(&rng) * accel_tilt_deg * PI / 180.0;
             double gx = g[0] + ey * g[2], gy = g[1] - ex * g[2], gz = g[2] - ey * g[0] + ex * g[1];
@@ -286,6 +289,52 @@ static void predicted_figure_parts(void **state)
     assert_true(isnan(cal_plane_predict_max_deg(NAN, &w, 0.0f, 0, 0)));
 }
 
+/* The dip rows' noise bias (cal_plane_deck.h): at 70° of dip the noise in gᵀ·W·(m − h)
+ * shrinks the vertical row, and the heading at ±10° shows it. Its size goes as σ²: 200 nT
+ * gives about 4× the shift of 100 nT (a least-squares bias, not a spread, which would go
+ * as σ). Over a few turns at 200 nT the measured error is above what the covariance alone
+ * would report (3.85 σ_cov) and within the band of the reported figure. */
+static void noise_bias_at_high_dip(void **state)
+{
+    (void)state;
+    struct synth_distortion d;
+    deck_dip_deg = 70.0;
+    deck_distortion(&d, 0.0);
+    double shift[2] = {0.0, 0.0}, err_sum = 0.0, cov_sum = 0.0, rep_sum = 0.0;
+    const double noise[2] = {0.1, 0.2};
+    for (int ni = 0; ni < 2; ni++) {
+        deck_noise_ut = noise[ni];
+        for (unsigned long long seed = 21; seed < 25; seed++) {
+            deck_turn(&d, 10.0, 6.0, 0.0, seed, &turn_buf);
+            struct cal_result res;
+            struct cal_deck_info info;
+            assert_int_equal(solve_turn(&turn_buf, &res, &info), CAL_OK);
+            shift[ni] += info.shift_deg;
+            if (ni == 1) {
+                double err = max_error_deg(&d, &res.params, 10.0);
+                float s_cov = sqrtf(fmaxf(info.heading_sigma_deg * info.heading_sigma_deg -
+                                          (info.shift_deg / CAL_PLANE_DECK_MAX_FACTOR) *
+                                              (info.shift_deg / CAL_PLANE_DECK_MAX_FACTOR), 0.0f));
+                float reported = cal_plane_predict_max_deg(info.heading_sigma_deg, &res.params.a, 0.0f,
+                                                           info.rotation_fitted, 1);
+                printf("dip 70, 200 nT, seed %llu: max error %.3f, covariance alone %.3f, shift %.3f, reported %.3f\n",
+                       seed, err, (double)(CAL_PLANE_DECK_MAX_FACTOR * s_cov), (double)info.shift_deg,
+                       (double)reported);
+                err_sum += err;
+                cov_sum += CAL_PLANE_DECK_MAX_FACTOR * s_cov;
+                rep_sum += reported;
+            }
+        }
+    }
+    deck_dip_deg = 45.6;
+    deck_noise_ut = 0.03;
+    printf("shift 100 nT %.3f, 200 nT %.3f (ratio %.2f); mean error %.3f, covariance alone %.3f, reported %.3f\n",
+           shift[0] / 4, shift[1] / 4, shift[1] / shift[0], err_sum / 4, cov_sum / 4, rep_sum / 4);
+    assert_true(shift[1] / shift[0] > 3.5 && shift[1] / shift[0] < 7.0);
+    assert_true(err_sum > 1.5 * cov_sum + 0.08);
+    assert_true(0.5 * rep_sum - 0.08 <= err_sum && err_sum <= 1.5 * rep_sum + 0.08);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -295,6 +344,7 @@ int main(void)
         cmocka_unit_test(acceleration_refused),
         cmocka_unit_test(too_few_samples),
         cmocka_unit_test(predicted_figure_parts),
+        cmocka_unit_test(noise_bias_at_high_dip),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
