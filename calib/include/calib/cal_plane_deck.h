@@ -95,22 +95,23 @@ struct cal_deck_info {
     float dip_rms;            /* RMS dip residual / field after the fit */
     float heading_sigma_deg;  /* 1-σ RMS heading error from the covariance, level and tilted,
                                * with the systematic shift (below) */
-    float shift_deg;          /* largest heading shift of the dip rows' noise bias over the
-                               * test attitudes (below) */
+    float shift_deg;          /* largest heading shift of the noise bias over the test
+                               * attitudes (below) */
 };
-/* The figure's systematic part: the errors-in-variables bias of the dip rows. The
- * covariance gives the spread about what the fit converges to, not how far that point is
- * from the truth. The dip rows' residual gᵀ·W·(m − h) carries the field noise through the
- * vertical row W₃ (variance σ²·|Wᵀg|²), so their sum of squares rewards a smaller W₃: the
- * bias of least squares with noise in the regressors. Its first-order size is −½·C·∇N,
- * N the noise's share of the weighted sum; it is ∝ σ² (nothing at 20 nT), and at a tilt τ
- * the vertical-scale error k it leaves moves the heading by ≈ k·tan(dip)·sin τ (a degree
- * and more for 200 nT at 60-70° of dip). The figure takes the largest heading difference s
- * between the solution θ and θ_ref = θ with the bias removed over the test attitudes; a
- * systematic shift, not a spread, so in quadrature with the max figure: the 1-σ figure
- * becomes √(σ² + (s / CAL_PLANE_DECK_MAX_FACTOR)²). (The fit itself is unchanged: removing
- * the bias from θ is the better fix, not made here.) O(12·3) once, one more heading per
- * test attitude. */
+/* The figure's systematic part: the errors-in-variables bias. The covariance gives the
+ * spread about what the fit converges to, not how far that point is from the truth. The
+ * field noise enters both blocks' residuals through W: the dip rows' gᵀ·W·(m − h) through
+ * the vertical row W₃ (variance σ²·|W₃|²), the magnitude rows' through b̂ᵀ·W (σ²·b̂ᵀWWᵀb̂,
+ * mostly W₃ again at high dip). So the sum of squares rewards a smaller W₃: the bias of
+ * least squares with noise in the regressors. Its first-order size is −½·C·∇N, N the
+ * noise's share of the weighted sum. It is ∝ σ² (nothing at 20 nT), and at a tilt τ the
+ * vertical-scale error k it leaves moves the heading by ≈ k·tan(dip)·sin τ (degrees for
+ * 200 nT at 60-70° of dip). The figure takes the largest heading difference s between the
+ * solution θ and θ_ref = θ with the bias removed, over the test attitudes. That is a
+ * systematic shift, not a spread, so it goes in quadrature with the max figure: the 1-σ
+ * figure becomes √(σ² + (s / CAL_PLANE_DECK_MAX_FACTOR)²). (The fit itself is unchanged:
+ * removing the bias from θ is the better fix, not made here.) O(12·9) once, one more
+ * heading per test attitude. */
 
 /* Refine a PLANE_CIRCLE result (io: from cal_plane_circle_solve with the deck's tilt limit,
  * carrier frame, W = [[W2, 0], [0, 1]], h = (h2, hz prior)) with the attitude of every
@@ -198,7 +199,7 @@ struct cal_plane_deck_work {
     vec3f_t h;
     float horiz, vert, horiz_fit, vert_fit, tilt_eval;
     float ss, sigma_deg;
-    /* The figure's systematic part: θ with the dip rows' noise bias removed, and the
+    /* The figure's systematic part: θ with the noise bias removed, and the
      * largest heading shift between it and θ over the test attitudes (deg). */
     float shift_max_deg;
     float t_ref[CAL_DECK_PARAMS];
