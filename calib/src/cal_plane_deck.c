@@ -4,6 +4,7 @@
 #include "calib/attitude.h"
 #include "calib/cal_coverage.h"
 #include "calib/cal_plane.h"
+#include "calib/cal_plane_predict.h"
 #include "calib/cal_plane_turn.h"
 #include "calib/linalg.h"
 
@@ -573,6 +574,55 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
     return CAL_OK;
 }
 
+/* The reference solution of the figure's systematic part (cal_plane_deck.h): the solution
+ * less the first-order bias of the field noise in both blocks, θ_ref = θ + C·v. A
+ * sample's noise enters the dip residual through the vertical row, σ²·|W₃|² (g ≈ the
+ * carrier's z axis within the deck's tilts), and the magnitude residual through b̂ᵀ·W,
+ * σ²·b̂ᵀWWᵀb̂, on average over the turn σ²·Σᵢ Dᵢ·|Wᵢ|² with D = E[b̂b̂ᵀ] = (cos²dip/2,
+ * cos²dip/2, sin²dip): at high dip mostly the vertical row again. σ² from rm (the magnitude
+ * rows' per-sample RMS: the corrected field's noise). Summed over the samples with the
+ * block weights, the noise adds N(θ) to the objective, whose minimum moves by −½·C·∇N =
+ * −C·v: v on row i of W is (n·(rm·wm)²·Dᵢ/ΣDⱼ|Wⱼ|² + [i = 3]·n·(rm·wd)²/|W₃|²)·Wᵢ (C: the
+ * weighted rows' covariance, as the figure's). Needs the covariance (w->cov). */
+static void reference_solution(struct cal_plane_deck_work *w)
+{
+    static const int rows[3][3] = {{T_W11, T_W12, T_W13}, {T_W21, T_W22, T_W23}, {T_W31, T_W32, T_W33}};
+    const float *t = w->t;
+    float rm, rd;
+    block_rms(&w->p, t, &rm, &rd);
+    memcpy(w->t_ref, t, sizeof w->t_ref);
+    /* E[b̂b̂ᵀ] over the turn (level frame ≈ carrier within the deck's tilts). */
+    const float f2 = w->horiz_fit * w->horiz_fit + w->vert_fit * w->vert_fit;
+    const float s2 = w->vert_fit * w->vert_fit / f2;
+    const float dd[3] = {0.5f * (1.0f - s2), 0.5f * (1.0f - s2), s2};
+    float row_sq[3], tr_d = 0.0f;
+    for (int r = 0; r < 3; r++) {
+        row_sq[r] = t[rows[r][0]] * t[rows[r][0]] + t[rows[r][1]] * t[rows[r][1]] + t[rows[r][2]] * t[rows[r][2]];
+        tr_d += dd[r] * row_sq[r];
+    }
+    /* The triangle's block weights wm, wd (≈ 1/rm, 1/rd): N is in the weighted sum's units,
+     * as C. */
+    const float kd = (float)w->p.dip->h.count * (rm * w->p.wd) * (rm * w->p.wd) / row_sq[2];
+    const float km = (float)w->p.mag->count * (rm * w->p.wm) * (rm * w->p.wm) / tr_d;
+    if (!(isfinite(kd) && isfinite(km) && kd > 0.0f && km > 0.0f)) {
+        return;   /* no noise to speak of (or none known): no shift */
+    }
+    float v[NP] = {0};
+    for (int r = 0; r < 3; r++) {
+        for (int c = 0; c < 3; c++) {
+            const int k = rows[r][c];
+            v[k] = (km * dd[r] + ((r == 2) ? kd : 0.0f)) * t[k];
+        }
+    }
+    for (int i = 0; i < NP; i++) {
+        float d = 0.0f;
+        for (int k = 0; k < T_HX; k++) {
+            d += cov_at(w->cov, i, k) * v[k];
+        }
+        w->t_ref[i] += d;
+    }
+}
+
 __attribute__((noinline)) int cal_plane_deck_predict_begin(struct cal_plane_deck_work *w)
 {
     if (w->phase != CAL_DECK_PHASE_PREDICT_BEGIN) {
@@ -591,8 +641,10 @@ __attribute__((noinline)) int cal_plane_deck_predict_begin(struct cal_plane_deck
     vec3f_t h;
     unpack(&w->p, w->t, &wt, &h);
     w->ss = 0.0f;
+    w->shift_max_deg = 0.0f;
     w->count = 0;
     w->attitude = 0;
+    reference_solution(w);
     /* W⁻¹ after the covariance: it shares the triangle's memory, now read. */
     w->phase = mat3f_inverse(&wt, &w->winv, 1e-6f) ? CAL_DECK_PHASE_PREDICT : CAL_DECK_PHASE_PREDICTED;
     w->sigma_deg = NAN;
@@ -639,6 +691,11 @@ static void predict_attitude(struct cal_plane_deck_work *w, int index)
     }
     w->ss += fmaxf(var, 0.0f);
     w->count++;
+    /* The systematic part: the reported against the reference solution (cal_plane_deck.h). */
+    const float shift = fabsf(angle_wrap_180(heading_with(p, w->t_ref, m, g) - h0));
+    if (isfinite(shift)) {
+        w->shift_max_deg = fmaxf(w->shift_max_deg, shift);
+    }
 }
 
 __attribute__((noinline)) int cal_plane_deck_predict(struct cal_plane_deck_work *w, int attitudes)
@@ -652,7 +709,9 @@ __attribute__((noinline)) int cal_plane_deck_predict(struct cal_plane_deck_work 
     if (w->attitude < CAL_DECK_PREDICT_ATTITUDES) {
         return 1;
     }
-    w->sigma_deg = sqrtf(w->ss / (float)w->count);
+    /* The systematic shift in quadrature with the max figure (cal_plane_deck.h). */
+    const float shift_1sigma = w->shift_max_deg / CAL_PLANE_DECK_MAX_FACTOR;
+    w->sigma_deg = sqrtf(w->ss / (float)w->count + shift_1sigma * shift_1sigma);
     w->phase = CAL_DECK_PHASE_PREDICTED;
     return 0;
 }
@@ -665,6 +724,7 @@ enum cal_reason cal_plane_deck_end(struct cal_plane_deck_work *w)
     struct cal_result *io = w->io;
     struct cal_quality *q = &io->quality;
     w->info->heading_sigma_deg = w->sigma_deg;
+    w->info->shift_deg = w->shift_max_deg;
     onsite_params_from_hard_soft(&io->params, &w->w, w->h);
     io->soft_w = w->w;
     io->hard_iron_ut = w->h;
