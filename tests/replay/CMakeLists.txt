@@ -313,7 +313,7 @@ add_test(NAME replay_prediction_distribution
 set_tests_properties(replay_prediction_distribution PROPERTIES TIMEOUT 300)
 # The same for PLANE_CIRCLE on a rolling deck (issue 10 parts 2 and 4: ±10° roll, ±6°
 # pitch at random 0.1-0.2 Hz, judged within ±10°): 12 cases, seed 3 (9 judged, all inside;
-# the 120-case distribution, 91-94 % inside, is in docs/benchmarks.md).
+# the 237-case distribution over five seeds, 97.0 % inside, is in docs/benchmarks.md).
 add_test(NAME replay_prediction_distribution_deck
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/prediction_distribution.py
             --sim $<TARGET_FILE:compass-sim> --gen $<TARGET_FILE:scenario-gen> --scenarios ${SCN}
