@@ -38,18 +38,6 @@ static void unpack(const struct cal_plane_deck_problem *p, const float *t, mat3f
     *h = vec3f(p->s * t[T_HX], p->s * t[T_HY], p->s * t[T_HZ]);
 }
 
-/* out = R·v for a packed upper triangle of n columns. */
-static void tri_mul(const float *r, int n, const float *v, float *out)
-{
-    for (int i = 0; i < n; i++) {
-        float acc = 0.0f;
-        for (int j = i; j < n; j++) {
-            acc += r[linalg_tri_index(n, i, j)] * v[j];
-        }
-        out[i] = acc;
-    }
-}
-
 /* Magnitude block: R_e·v with v the quadric (|W(m − h)|² − F²)/(2F) in u = (m − c0)/se
  * (µT per sample, ≈ the error of |b|). */
 static void mag_block(const struct cal_plane_deck_problem *p, const float *t, float *out)
@@ -68,7 +56,7 @@ static void mag_block(const struct cal_plane_deck_problem *p, const float *t, fl
     for (int i = 0; i < N_MAG; i++) {
         v[i] *= k;
     }
-    tri_mul(p->mag->r, N_MAG, v, out);
+    linalg_tri_mul(p->mag->r, N_MAG, v, out);
 }
 
 /* Dip block: T·w with w the coefficients of gᵀ·W·(m − h) on [g⊗u, g] (µT; V centred out). */
@@ -88,7 +76,7 @@ static void dip_block(const struct cal_plane_deck_problem *p, const float *t, fl
     c[9] = k.x;
     c[10] = k.y;
     c[11] = k.z;
-    tri_mul(p->dip->r, N_DIP, c, out);
+    linalg_tri_mul(p->dip->r, N_DIP, c, out);
 }
 
 static float sumsq(const float *v, int n)

@@ -97,18 +97,6 @@ void cal_plane_turn_make(const struct cal_turn_bins *bins, const struct cal_plan
     out->mean_down = vec3f_scale(level->down_sum, inv);
 }
 
-/* out = R·v for a packed upper triangle of n columns. */
-static void tri_mul(const float *r, int n, const float *v, float *out)
-{
-    for (int i = 0; i < n; i++) {
-        float acc = 0.0f;
-        for (int j = i; j < n; j++) {
-            acc += r[linalg_tri_index(n, i, j)] * v[j];
-        }
-        out[i] = acc;
-    }
-}
-
 float cal_ellipse_residual_rms_ut(const struct ellipse_acc *acc, const struct ellipse_solution *sol)
 {
     if (acc->count <= 0 || !(sol->radius_ut > 0.0f)) {
@@ -124,7 +112,7 @@ float cal_ellipse_residual_rms_ut(const struct ellipse_acc *acc, const struct el
     const float v[ELLIPSE_TERMS] = {k * m00, k * m01, k * m11, -k * mdx, -k * mdy,
                                     k * (dx * mdx + dy * mdy) - r / 2.0f};
     float rv[ELLIPSE_TERMS];
-    tri_mul(acc->r, ELLIPSE_TERMS, v, rv);
+    linalg_tri_mul(acc->r, ELLIPSE_TERMS, v, rv);
     float ss = 0.0f;
     for (int i = 0; i < ELLIPSE_TERMS; i++) {
         ss += rv[i] * rv[i];
@@ -152,8 +140,8 @@ float cal_plane_mean_field_sq_ut2(const struct ellipsoid_acc *acc, const struct 
     float e[ELLIPSOID_TERMS] = {0};
     e[ELLIPSOID_TERMS - 1] = 1.0f;
     float rv[ELLIPSOID_TERMS], re[ELLIPSOID_TERMS];
-    tri_mul(acc->r, ELLIPSOID_TERMS, v, rv);
-    tri_mul(acc->r, ELLIPSOID_TERMS, e, re);
+    linalg_tri_mul(acc->r, ELLIPSOID_TERMS, v, rv);
+    linalg_tri_mul(acc->r, ELLIPSOID_TERMS, e, re);
     float sum = 0.0f;
     for (int i = 0; i < ELLIPSOID_TERMS; i++) {
         sum += rv[i] * re[i];
@@ -185,7 +173,7 @@ int cal_plane_vertical_stats(const struct cal_rotation_acc *acc, const struct on
         mean += w[t] * acc->mean[t];
     }
     float tw[CAL_ROTATION_ACC_TERMS];
-    tri_mul(acc->r, CAL_ROTATION_ACC_TERMS, w, tw);
+    linalg_tri_mul(acc->r, CAL_ROTATION_ACC_TERMS, w, tw);
     float ss = 0.0f;
     for (int t = 0; t < CAL_ROTATION_ACC_TERMS; t++) {
         ss += tw[t] * tw[t];

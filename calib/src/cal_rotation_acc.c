@@ -178,22 +178,10 @@ static float coefficients_radial(const struct cal_rotation_acc_head *acc, const 
     return -vec3f_dot(b, k) / field_ut;
 }
 
-/* T·coef (T the packed upper triangle of nt columns; out[nt..] zero). Row by row through
- * the packed layout (row i holds columns i..nt−1 in a run): the sums are the same, in the
- * same order, as indexing each entry, with fewer instructions. */
+/* T·coef (T the packed upper triangle of nt columns; out[nt..] zero). */
 static void tri_mul(const float *r, int nt, const float *coef, float *out)
 {
-    const float *row = r;
-    for (int i = 0; i < nt; i++) {
-        const int len = nt - i;
-        const float *c = coef + i;
-        float s = 0.0f;
-        for (int j = 0; j < len; j++) {
-            s += row[j] * c[j];
-        }
-        out[i] = s;
-        row += len;
-    }
+    linalg_tri_mul(r, nt, coef, out);
     for (int i = nt; i < N_TERMS; i++) {
         out[i] = 0.0f;
     }

@@ -97,25 +97,13 @@ static void form_and_jacobian(const struct frame *f, const float *x, int sphere,
     }
 }
 
-/* R·v for the packed triangle R. */
-static void tri_mul(const float *r, const float *v, float *out)
-{
-    for (int i = 0; i < NT; i++) {
-        float s = 0.0f;
-        for (int j = i; j < NT; j++) {
-            s += r[linalg_tri_index(NT, i, j)] * v[j];
-        }
-        out[i] = s;
-    }
-}
-
 /* ‖R·(q − e₁₀)‖² and the residual vector. */
 static float cost_of(const struct ellipsoid_acc *acc, const float *q, float *res)
 {
     float d[NT];
     memcpy(d, q, sizeof d);
     d[9] -= 1.0f;
-    tri_mul(acc->r, d, res);
+    linalg_tri_mul(acc->r, NT, d, res);
     float c = 0.0f;
     for (int i = 0; i < NT; i++) {
         c += res[i] * res[i];
@@ -159,7 +147,7 @@ float ellipsoid_moments_residual_rms_ut(const struct ellipsoid_acc *acc, const s
 static void scaled_normal(const struct ellipsoid_acc *acc, const float *dq, int np, float *jtj, float *cols)
 {
     for (int a = 0; a < np; a++) {
-        tri_mul(acc->r, dq + (size_t)a * NT, cols + (size_t)a * NT);
+        linalg_tri_mul(acc->r, NT, dq + (size_t)a * NT, cols + (size_t)a * NT);
     }
     for (int a = 0; a < np; a++) {
         for (int b = a; b < np; b++) {

@@ -26,3 +26,18 @@ void linalg_qr_add_row(float *r_packed, int n, float *row)
         }
     }
 }
+
+void linalg_tri_mul(const float *r_packed, int n, const float *v, float *out)
+{
+    const float *row = r_packed;
+    for (int i = 0; i < n; i++) {
+        const int len = n - i;
+        const float *c = v + i;
+        float s = 0.0f;
+        for (int j = 0; j < len; j++) {
+            s += row[j] * c[j];
+        }
+        out[i] = s;
+        row += len;
+    }
+}

@@ -19,6 +19,10 @@ static inline int linalg_tri_index(int n, int i, int j)
     return i * n - (i * (i - 1)) / 2 + (j - i);
 }
 
+/* out = R·v for a packed upper triangle R of n columns (n >= 0). Row by row through the
+ * packed layout; each out[i] sums R(i, j)·v[j] for j = i..n−1 in that order. O(n²). */
+void linalg_tri_mul(const float *r_packed, int n, const float *v, float *out);
+
 /* Fold one row of a design matrix into its packed R factor by Givens rotations, so that
  * R^T R grows by row^T row without ever forming the squared (normal-equation) matrix.
  * r_packed: n(n+1)/2 floats, start from all zeros. row: n floats, destroyed.
