@@ -325,7 +325,7 @@ static int start(struct cal_plane_deck_work *w)
     struct cal_result *io = w->io;
     const float horiz0 = io->quality.field_ut;
     /* The mean levelled vertical of m − h over the turn: Σ gᵀm/n − ḡᵀh (cal_plane_turn.h). */
-    const float vz = w->turn.mean_vert_ut - vec3f_dot(w->turn.mean_down, io->hard_iron_ut);
+    const float vz = w->turn.mean_vert_ut - vec3f_dot(w->turn.mean_down_carrier, io->hard_iron_ut);
     w->horiz0 = horiz0;
     struct cal_plane_deck_problem *p = &w->p;
     p->field_ut = sqrtf(horiz0 * horiz0 + vz * vz);

@@ -73,15 +73,15 @@ void cal_plane_level_acc_init(struct cal_plane_level_acc *a)
     memset(a, 0, sizeof *a);
 }
 
-void cal_plane_level_acc_add(struct cal_plane_level_acc *a, vec3f_t mag_ut, vec3f_t acc_g)
+void cal_plane_level_acc_add(struct cal_plane_level_acc *a, vec3f_t mag_carrier_ut, vec3f_t acc_carrier_g)
 {
-    float na = vec3f_norm(acc_g);
-    if (!(na > 0.0f) || !isfinite(na) || !vec3f_is_finite(mag_ut)) {
+    float na = vec3f_norm(acc_carrier_g);
+    if (!(na > 0.0f) || !isfinite(na) || !vec3f_is_finite(mag_carrier_ut)) {
         return;
     }
-    vec3f_t g = vec3f_scale(acc_g, 1.0f / na);
-    a->vert_sum_ut += vec3f_dot(g, mag_ut);
-    a->down_sum = vec3f_add(a->down_sum, g);
+    vec3f_t g = vec3f_scale(acc_carrier_g, 1.0f / na);
+    a->vert_sum_ut += vec3f_dot(g, mag_carrier_ut);
+    a->down_carrier_sum = vec3f_add(a->down_carrier_sum, g);
     a->n++;
 }
 
@@ -94,7 +94,7 @@ void cal_plane_turn_make(const struct cal_turn_bins *bins, const struct cal_plan
     out->coverage_pct = cal_turn_bins_coverage_pct(bins);
     float inv = (level->n > 0) ? 1.0f / (float)level->n : NAN;
     out->mean_vert_ut = level->vert_sum_ut * inv;
-    out->mean_down = vec3f_scale(level->down_sum, inv);
+    out->mean_down_carrier = vec3f_scale(level->down_carrier_sum, inv);
 }
 
 float cal_ellipse_residual_rms_ut(const struct ellipse_acc *acc, const struct ellipse_solution *sol)
@@ -154,7 +154,7 @@ int cal_plane_vertical_stats(const struct cal_rotation_acc *acc, const struct on
 {
     *mean_ut = NAN;
     *var_ut2 = NAN;
-    if (acc->h.count < 2 || acc->h.terms != CAL_ROTATION_ACC_TERMS || acc->h.static_points) {
+    if (acc->h.count < 2) {
         return -1;
     }
     /* gᵀ(A·m + c) = Σ_jk s·A_jk·g_j·u_k + Σ_j (A·c0 + c)_j·g_j on z = [g⊗u, g]. */

@@ -70,13 +70,13 @@ float cal_turn_bins_coverage_pct(const struct cal_turn_bins *b);
 /* Sums over the accepted samples of a turn (carrier frame). */
 struct cal_plane_level_acc {
     float vert_sum_ut;   /* Σ gᵀ·m (g unit gravity): the levelled field's vertical */
-    vec3f_t down_sum;    /* Σ g */
+    vec3f_t down_carrier_sum; /* Σ g */
     int n;
 };
 
 void cal_plane_level_acc_init(struct cal_plane_level_acc *a);
-/* One accepted sample: field m (µT) and accelerometer (g, any length > 0). */
-void cal_plane_level_acc_add(struct cal_plane_level_acc *a, vec3f_t mag_ut, vec3f_t acc_g);
+/* One accepted sample: field m (µT) and accelerometer (g, any length > 0), carrier frame. */
+void cal_plane_level_acc_add(struct cal_plane_level_acc *a, vec3f_t mag_carrier_ut, vec3f_t acc_carrier_g);
 
 /* What a PLANE_CIRCLE solve needs of the turn besides the moments (no points). */
 struct cal_plane_turn {
@@ -85,7 +85,7 @@ struct cal_plane_turn {
     float gap_deg;         /* largest heading gap (cal_turn_bins_gap_deg) */
     float coverage_pct;    /* heading coverage (cal_turn_bins_coverage_pct) */
     float mean_vert_ut;    /* mean gᵀ·m */
-    vec3f_t mean_down;     /* mean unit gravity */
+    vec3f_t mean_down_carrier; /* mean unit gravity */
 };
 
 /* The summary of a turn from its bins, sums and largest tilt. */
@@ -99,8 +99,8 @@ float cal_ellipse_residual_rms_ut(const struct ellipse_acc *acc, const struct el
 /* Mean of |A·m + c|² (µT²) over the samples of acc, p = (A, c). NAN without samples. O(10²). */
 float cal_plane_mean_field_sq_ut2(const struct ellipsoid_acc *acc, const struct onsite_params *p);
 
-/* Mean and variance (µT, µT²) of gᵀ·(A·m + c) over the (gated, continuous) samples of acc.
- * Returns -1 (outputs NAN) with fewer than 2 samples or a static accumulator. O(12²). */
+/* Mean and variance (µT, µT²) of gᵀ·(A·m + c) over the (gated) samples of acc.
+ * Returns -1 (outputs NAN) with fewer than 2 samples. O(12²). */
 int cal_plane_vertical_stats(const struct cal_rotation_acc *acc, const struct onsite_params *p, float *mean_ut,
                              float *var_ut2);
 
