@@ -40,6 +40,16 @@ enum cal_reason cal_space_fail(struct cal_result *out, enum cal_reason why)
     return why;
 }
 
+void cal_space_result_begin(struct cal_result *out, const struct ellipsoid_acc *acc)
+{
+    cal_quality_reset(&out->quality);
+    out->hard_iron_ut = vec3f(0.0f, 0.0f, 0.0f);
+    out->soft_w = mat3f_identity();
+    out->rotation = mat3f_identity();
+    out->quality.points_used = acc->count;
+    out->quality.spread_ratio = ellipsoid_acc_spread_ratio(acc);
+}
+
 /* Field strength within the expected ± tolerance, or the worldwide range. */
 enum cal_reason cal_space_check_field(float natural_ut, float expected_ut, const struct cal_space_options *opt)
 {
@@ -86,14 +96,9 @@ enum cal_reason cal_space_stage_begin(struct cal_space_work *w, const struct ell
     w->n = n;
     w->opt = opt;
     w->out = out;
-    cal_quality_reset(&out->quality);
-    out->hard_iron_ut = vec3f(0.0f, 0.0f, 0.0f);
-    out->soft_w = mat3f_identity();
-    out->rotation = mat3f_identity();
+    cal_space_result_begin(out, acc);
     struct cal_quality *q = &out->quality;
-    q->points_used = acc->count;
     q->points_refined = n;
-    q->spread_ratio = ellipsoid_acc_spread_ratio(acc);
 
     if (n < 0 || n > MAX_RETAINED || opt->min_points < ELLIPSOID_TERMS) {
         return cal_space_fail(out, CAL_FAIL_INVALID_INPUT);

@@ -56,14 +56,9 @@ enum cal_reason cal_space_moments_stage_begin(struct cal_space_moments_work *w, 
     w->rotation_done = 0;
     w->predict_ok = 0;
     w->expected = (opt->expected_field_ut > 0.0f && isfinite(opt->expected_field_ut)) ? opt->expected_field_ut : 0.0f;
-    cal_quality_reset(&out->quality);
-    out->hard_iron_ut = vec3f(0.0f, 0.0f, 0.0f);
-    out->soft_w = mat3f_identity();
-    out->rotation = mat3f_identity();
+    cal_space_result_begin(out, acc);
     struct cal_quality *q = &out->quality;
-    q->points_used = acc->count;
     q->points_refined = 0;
-    q->spread_ratio = ellipsoid_acc_spread_ratio(acc);
     q->coverage_pct = coverage_pct;
 
     if (opt->min_points < ELLIPSOID_TERMS || !vec3f_is_finite(opt->acc_offset_g)) {

@@ -144,6 +144,9 @@ struct cal_space_work {
  * (identity parameters, the reason) and the field-strength check (within the expected ±
  * opt->field_tol_pct, or the worldwide range when none is expected). */
 enum cal_reason cal_space_fail(struct cal_result *out, enum cal_reason why);
+/* A result started on acc: quality reset, identity hard/soft iron and rotation, and the
+ * points used and their spread taken from acc. */
+void cal_space_result_begin(struct cal_result *out, const struct ellipsoid_acc *acc);
 enum cal_reason cal_space_check_field(float natural_ut, float expected_ut, const struct cal_space_options *opt);
 /* The model choice of both solves: CAL_OK with *use_sphere (soft iron kept only when it
  * halves the sphere's residual; the sphere when the full model failed recoverably), or the
