@@ -158,17 +158,9 @@ enum cal_reason ellipsoid_fit_refine_finish(const struct ellipsoid_refine_state 
     mat3f_t w = w_from_params(p);
     float emin, emax;
     /* Positive definiteness must survive the refinement; fall back otherwise. */
-    float a9[9], vec[9], eig[3];
-    for (int i = 0; i < 3; i++) {
-        for (int j = 0; j < 3; j++) {
-            a9[i * 3 + j] = w.m[i][j];
-        }
-    }
-    if (linalg_sym_eigen(a9, vec, eig, 3) != 0 || !(eig[0] > 0.0f)) {
+    if (ellipsoid_w_eig_range(&w, &emin, &emax) != 0) {
         return CAL_FAIL_NUMERICAL;
     }
-    emin = eig[0];
-    emax = eig[2];
     sol->w = w;
     sol->hard_iron_ut = vec3f(p[0] * st->field_ut, p[1] * st->field_ut, p[2] * st->field_ut);
     sol->axis_ratio = emax / emin;

@@ -30,6 +30,22 @@ int ellipsoid_sym_sqrt(const mat3f_t *e, mat3f_t *root, float *eig_min, float *e
     return 0;
 }
 
+int ellipsoid_w_eig_range(const mat3f_t *w, float *eig_min, float *eig_max)
+{
+    float a9[9], vec[9], eig[3];
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            a9[i * 3 + j] = w->m[i][j];
+        }
+    }
+    if (linalg_sym_eigen(a9, vec, eig, 3) != 0 || !(eig[0] > 0.0f)) {
+        return -1;
+    }
+    *eig_min = eig[0];
+    *eig_max = eig[2];
+    return 0;
+}
+
 enum cal_reason ellipsoid_fit_solve(const struct ellipsoid_acc *acc, float expected_field_ut,
                                     struct ellipsoid_solution *out)
 {

@@ -257,18 +257,13 @@ enum cal_reason ellipsoid_moments_refine(const struct ellipsoid_acc *acc, struct
         (void)cost_of(acc, q, res);
     }
     mat3f_t w = w_of(x, sphere);
-    float a9[9], vec[9], eig[3];
-    for (int i = 0; i < 3; i++) {
-        for (int j = 0; j < 3; j++) {
-            a9[i * 3 + j] = w.m[i][j];
-        }
-    }
-    if (linalg_sym_eigen(a9, vec, eig, 3) != 0 || !(eig[0] > 0.0f)) {
+    float emin, emax;
+    if (ellipsoid_w_eig_range(&w, &emin, &emax) != 0) {
         return CAL_FAIL_NUMERICAL;
     }
     sol->w = w;
     sol->hard_iron_ut = vec3f(x[0] * sol->field_ut, x[1] * sol->field_ut, x[2] * sol->field_ut);
-    sol->axis_ratio = eig[2] / eig[0];
+    sol->axis_ratio = emax / emin;
     if (sphere) {
         sol->natural_field_ut = sol->field_ut / x[3];
     }

@@ -141,5 +141,8 @@ float ellipsoid_residual_rms_ut(const struct ellipsoid_solution *sol, const vec3
 /* Symmetric square root of a symmetric positive-definite 3x3 matrix and its eigenvalue
  * extremes. Returns 0, or -1 when not positive definite / non-finite. O(1). */
 int ellipsoid_sym_sqrt(const mat3f_t *e, mat3f_t *root, float *eig_min, float *eig_max);
+/* Eigenvalue extremes of a symmetric 3x3 correction w (taken as it is). Returns 0, or -1
+ * when not positive definite / non-finite: a refined W must stay positive definite. O(1). */
+int ellipsoid_w_eig_range(const mat3f_t *w, float *eig_min, float *eig_max);
 
 #endif /* CALIB_ELLIPSOID_FIT_H */
