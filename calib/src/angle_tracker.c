@@ -9,11 +9,15 @@
 #define NOISE_FLOOR_DEG 0.002f
 /* Time constant of the noise-variance estimate once it has warmed up (s). */
 #define NOISE_TAU_S 2.0f
-/* Running mean of the normalised innovations: weight of the newest, and its gate as a
- * fraction of the single-innovation gate (its standard deviation is sqrt(g/(2-g)) = 0.33). */
-#define BIAS_GAIN 0.2f
-#define BIAS_GATE_FRACTION 0.4f
-#define BIAS_MIN_NOISE_COUNT 50.0f
+/* Page's CUSUM of the normalised innovations r: S+ = max(0, S+ + r - k), S- likewise for -r;
+ * a restart when either passes h = CUSUM_GATE_PER_SIGMA * gate. k = 0.5 is tuned to a
+ * persistent shift of one innovation standard deviation; at the default gate (h = 12) a
+ * false restart at rest comes about once in 4 h at 50 Hz (measured; h = 10: 45 min), while the eased
+ * stop of a move at 0.3 deg of noise is seen within a few tenths of a second: the earlier
+ * exponential mean of r (weight 0.2) missed it and left up to 0.35 deg in a 2 s hold. */
+#define CUSUM_DRIFT 0.5f
+#define CUSUM_GATE_PER_SIGMA 2.4f
+#define CUSUM_MIN_NOISE_COUNT 50.0f
 /* No gate at all before this many second differences (a noise estimate from fewer is too rough). */
 #define GATE_MIN_NOISE_COUNT 10.0f
 /* Slope shrinkage of the reported angle, in slope standard deviations. */
@@ -55,7 +59,8 @@ static void restart(struct angle_tracker *t, float z_deg)
     t->out_deg = t->angle_deg;
     t->rate_dps = 0.0f;
     t->n = 1.0f;
-    t->bias = 0.0f;
+    t->cusum_up = 0.0f;
+    t->cusum_down = 0.0f;
     t->pending = 0;
 }
 
@@ -134,11 +139,14 @@ void angle_tracker_update(struct angle_tracker *t, const struct angle_tracker_tu
             return;
         }
         t->pending = 0;
-        t->bias += BIAS_GAIN * (r - t->bias);
         /* (only once the noise estimate has settled: a young one inflates r) */
-        if (t->noise_count >= BIAS_MIN_NOISE_COUNT && fabsf(t->bias) > tune->gate_sigma * BIAS_GATE_FRACTION) {
-            restart_line(t, z_deg, d1, dt_s); /* a slow change of rate */
-            return;
+        if (t->noise_count >= CUSUM_MIN_NOISE_COUNT) {
+            t->cusum_up = fmaxf(0.0f, t->cusum_up + r - CUSUM_DRIFT);
+            t->cusum_down = fmaxf(0.0f, t->cusum_down - r - CUSUM_DRIFT);
+            if (fmaxf(t->cusum_up, t->cusum_down) > CUSUM_GATE_PER_SIGMA * tune->gate_sigma) {
+                restart_line(t, z_deg, d1, dt_s); /* a gradual change of rate */
+                return;
+            }
         }
     }
 

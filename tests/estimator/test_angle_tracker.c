@@ -117,6 +117,58 @@ static void test_turn_stop_no_overshoot(void **state)
     assert_true(fabsf(t.rate_dps) < 0.01f);
 }
 
+/* Moves of 30 deg, cosine-eased over 1.5 s (peak 31 deg/s, no sample off the gate), each
+ * followed by a 2 s hold, at 0.3 deg of noise per sample (200 nT on a weak horizontal
+ * field): the deceleration must not stay in the window. Each hold's mean from 0.5 s after
+ * the stop (every 5th sample, the 10 Hz output) must scatter as the mean of the 75 raw
+ * samples would, sigma/sqrt(75) = 0.035 deg; the exponential innovation mean this test
+ * replaced left 0.10 deg RMS and 0.36 deg at worst. */
+static double ease(double u)
+{
+    return 0.5 * (1.0 - cos(3.141592653589793 * fmin(fmax(u, 0.0), 1.0)));
+}
+
+static void test_eased_stop_under_noise_leaves_no_bias(void **state)
+{
+    (void)state;
+    const double sigma = 0.3, step = 30.0, move_s = 1.5, hold_s = 2.0;
+    double s2 = 0.0, worst = 0.0;
+    int holds = 0;
+    for (int run = 0; run < 40; run++) {
+        struct angle_tracker t;
+        angle_tracker_reset(&t, ANGLE_WRAP_360);
+        double h0 = 0.0;
+        for (int k = 0; k < 150; k++) {
+            angle_tracker_update(&t, &TUNE, DT, (float)(h0 + sigma * gauss()));
+        }
+        for (int m = 0; m < 12; m++) {
+            for (int k = 1; k <= (int)(move_s / DT + 0.5); k++) {
+                double h = h0 + step * ease(k * DT / move_s);
+                angle_tracker_update(&t, &TUNE, DT, (float)fmod(h + sigma * gauss() + 360.0, 360.0));
+            }
+            h0 = fmod(h0 + step, 360.0);
+            double sum = 0.0;
+            int n = 0;
+            for (int k = 1; k <= (int)(hold_s / DT + 0.5); k++) {
+                angle_tracker_update(&t, &TUNE, DT, (float)fmod(h0 + sigma * gauss() + 360.0, 360.0));
+                if (k * DT >= 0.5 - 1e-9 && k % 5 == 0) {
+                    sum += wrap180(t.out_deg - h0);
+                    n++;
+                }
+            }
+            double e = sum / n;
+            s2 += e * e;
+            worst = fmax(worst, fabs(e));
+            holds++;
+        }
+    }
+    double rms = sqrt(s2 / holds), ideal = sigma / sqrt(75.0);
+    print_message("eased stops: hold-mean RMS %.4f (raw mean %.4f), worst %.4f over %d holds\n", rms, ideal, worst,
+                  holds);
+    assert_true(rms < 1.3 * ideal);
+    assert_true(worst < 5.0 * ideal);
+}
+
 /* E[g(u)^2] for u ~ N(0,1), g(u) = u^3/(u^2+4): the slope the rest output keeps, in slope
  * standard deviations (numerical integration, independent of the code under test). */
 static double kept_slope_power(void)
@@ -243,6 +295,7 @@ int main(void)
         cmocka_unit_test(test_rest_variance_matches_least_squares),
         cmocka_unit_test(test_long_rest_no_false_restarts),
         cmocka_unit_test(test_bad_input_restarts_or_is_ignored),
+        cmocka_unit_test(test_eased_stop_under_noise_leaves_no_bias),
         cmocka_unit_test(test_estimator_rate_sign_and_gaps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

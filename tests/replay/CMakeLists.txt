@@ -28,13 +28,14 @@ foreach(sx +X -X +Y -Y +Z -Z)
     endforeach()
 endforeach()
 
-# Issue 2: all 24 mountings, output in the carrier frame. (Issue 13: the hold means skip 1 s
-# of each 2 s hold instead of 0.5 s: the estimator's window still holds the end of the
-# eased move for about a second after it stops, up to 0.05° at roll 60° in mount 13.)
+# Issue 2: all 24 mountings, output in the carrier frame, hold means from 0.5 s after each
+# eased move stops. (Issue 13 had to skip 1 s: its estimator kept the end of the move in
+# the window, 0.032° in one mounting at 0.5 s; the CUSUM restart of issue 10 leaves
+# 0.016° heading / 0.009° tilt at worst over the 24.)
 set(index 0)
 foreach(mount ${MOUNTS})
     replay_test(replay_mount_${index} --scenario ${SCN}/mount_check.scn --set mount=${mount}
-        --cmd "$PMCL,SET,MOUNT,${mount}" --settle 1.0 --max-heading 0.03 --max-tilt 0.015)
+        --cmd "$PMCL,SET,MOUNT,${mount}" --max-heading 0.03 --max-tilt 0.015)
     math(EXPR index "${index} + 1")
 endforeach()
 

@@ -8,8 +8,10 @@
  * n_max = memory_s / dt samples and then fades with the gains of n_max. The window restarts
  * from the last two samples (n = 2) when the measurement leaves the model: two innovations
  * in a row beyond gate_sigma standard deviations on the same side (a single one is held
- * back as an outlier), or a running mean of the normalised innovations beyond
- * 0.4 gate_sigma (a slow change of rate). The noise the gate is measured in is estimated on line from the
+ * back as an outlier), or a one-sided CUSUM of the normalised innovations (drift 0.5)
+ * beyond 2.4 gate_sigma: a change of rate too gradual for any single sample, such as the
+ * eased stop of a move under noise, which would otherwise stay in the window and bias the
+ * rest that follows. The noise the gate is measured in is estimated on line from the
  * second differences of the measurements (variance 6 sigma^2 for white noise, zero for any
  * constant-rate turn), so no sensor noise has to be configured.
  *
@@ -45,7 +47,8 @@ struct angle_tracker {
     float n;             /* samples in the window (1 after a restart), <= n_max */
     float noise_var;     /* per-sample measurement variance estimate, deg^2 (0: none yet) */
     float noise_count;   /* second differences averaged so far (saturates) */
-    float bias;          /* running mean of normalised innovations */
+    float cusum_up;      /* one-sided CUSUMs of the normalised innovations, */
+    float cusum_down;    /* positive and negative (Page's test) */
     float last_z_deg;    /* previous measurement */
     float last_d1_deg;   /* previous first difference of the measurements */
     float last_dt_s;     /* spacing of that difference */
