@@ -241,13 +241,18 @@ enum cal_reason session_plane_finish(struct cal_session *s, const struct compass
         /* The reported figure: the fit's own error, the unseen rotation, coverage. */
         struct cal_quality *q = &s->result.quality;
         /* The heading gap: PLANE_CIRCLE's turn (the tracker's bins), or the points'. */
-        float gap = (s->mode == ONSITE_PLANE_CIRCLE)
-                        ? cal_turn_bins_gap_deg(&s->tracker.bins)
-                        : cal_plane_heading_gap_deg(&s->result.params, s->plane_points.mag_carrier_ut,
-                                                    s->plane_points.acc_carrier_g, s->plane_points.n);
+        const int n_points = s->plane_points.n;
+        float gap = 0.0f;
+        if (s->mode == ONSITE_PLANE_CIRCLE) {
+            gap = cal_turn_bins_gap_deg(&s->tracker.bins);
+        } else if (n_points > 0) {
+            gap = cal_plane_points_missing_gap_deg(
+                cal_plane_heading_gap_deg(&s->result.params, s->plane_points.mag_carrier_ut,
+                                          s->plane_points.acc_carrier_g, n_points),
+                n_points);
+        }
         int deck = (s->mode == ONSITE_PLANE_CIRCLE) && s->deck.used;
         float fit_deg = q->heading_error_deg;
-        const int n_points = s->plane_points.n;
         if (s->mode == ONSITE_PLANE_POINTS && n_points > 0) {
             /* Points: σ from the captures' own noise (cal_plane_predict.h). */
             float f = cal_plane_points_fit_sigma_deg(q->residual_rms_ut, n_points,

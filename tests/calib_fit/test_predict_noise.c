@@ -117,6 +117,23 @@ static void plane_points_fit_term(void **state)
     assert_true(isnan(cal_plane_points_fit_sigma_deg(rms_ut, 8, noise_ut, 0.0f)));
 }
 
+/* Coverage of points: 8 points 45° apart miss nothing (the fit's p/n counts their spacing);
+ * 8 points bunched into 90° (a 270° hole, 12.9° apart) miss 270 - 45 = 225°; and the figure
+ * grows with the missing part only, as 1 / (1 - gap/360)². */
+static void points_missing_gap(void **state)
+{
+    (void)state;
+    assert_float_equal(cal_plane_points_missing_gap_deg(45.0f, 8), 0.0f, 0.0f);
+    assert_float_equal(cal_plane_points_missing_gap_deg(30.0f, 8), 0.0f, 0.0f);
+    assert_float_equal(cal_plane_points_missing_gap_deg(270.0f, 8), 225.0f, 1e-4f);
+    assert_float_equal(cal_plane_points_missing_gap_deg(100.0f, 0), 100.0f, 0.0f);
+    mat3f_t w = {{{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}}};
+    const float even = cal_plane_predict_max_deg(0.1f, &w, cal_plane_points_missing_gap_deg(45.0f, 8), 0, 0);
+    assert_float_equal(even, CAL_PREDICT_MAX_FACTOR * 0.1f, 1e-5f);
+    const float bunched = cal_plane_predict_max_deg(0.1f, &w, cal_plane_points_missing_gap_deg(270.0f, 8), 0, 0);
+    assert_float_equal(bunched, CAL_PREDICT_MAX_FACTOR * 0.1f / (0.375f * 0.375f), 1e-4f);
+}
+
 /* The assumed part of a level figure is the rotation allowance; a fitted rotation has none. */
 static void assumed_part(void **state)
 {
@@ -137,6 +154,7 @@ int main(void)
         cmocka_unit_test(pure_noise_rarely_adds_misfit),
         cmocka_unit_test(deviation_figure),
         cmocka_unit_test(plane_points_fit_term),
+        cmocka_unit_test(points_missing_gap),
         cmocka_unit_test(assumed_part),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

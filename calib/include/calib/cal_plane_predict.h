@@ -50,6 +50,10 @@ float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap
 /* Largest gap (deg) between the headings of n points (carrier frame, mag_ut/acc_g)
  * through the carrier-frame correction p, levelled. O(n²) compares, n <= 64. */
 float cal_plane_heading_gap_deg(const struct onsite_params *p, const vec3f_t *mag_ut, const vec3f_t *acc_g, int n);
+/* The part of the largest heading gap of n points that is missing coverage: n points evenly
+ * spread leave 360/n between them, which the fit's term (p/n) already counts, so only a
+ * gap beyond that widens the figure. gap_deg for n < 1. */
+float cal_plane_points_missing_gap_deg(float gap_deg, int n);
 
 /* The reported figure (deg) of PLANE_POINTS with reference headings: the deviation curve
  * (cal_deviation.h; 5 terms, 4 from 4 points) fitted to n points with residual RMS rms_deg
