@@ -1,7 +1,7 @@
 /*
  * bench_settle.c - how the attitude estimator's output settles after a move, against the
  * white-noise limit, and how often it restarts at rest (docs/estimator.md):
- *   ./bench_settle [runs]
+ *   ./bench_settle [runs]   (runs also sets the hours of the two continuous rests)
  * Moves are cosine-eased (as scenario-gen's), each followed by a 2 s hold; a hold's figure
  * is the mean of every 5th sample (the 10 Hz output) from 0.5 s after the stop, as
  * tools/heading_report.py judges it. The limit is the mean of those 75 raw samples,
@@ -97,6 +97,33 @@ static double rest_restarts(int runs, int samples)
     return restarts;
 }
 
+/* One continuous rest of the given hours at sigma_deg, judged after its first minute: the
+ * restarts, and the worst output error and rate (while the rate counts as valid, n >= 5)
+ * they cause. */
+static void rest_steady(double sigma_deg, double hours)
+{
+    const struct angle_tracker_tuning tune = {2.0f, 5.0f};
+    struct angle_tracker t;
+    angle_tracker_reset(&t, ANGLE_NO_WRAP);
+    const long samples = (long)(hours * 3600.0 / DT_S), warm = (long)(60.0 / DT_S);
+    uint32_t r0 = 0;
+    double worst_deg = 0.0, worst_rate_dpm = 0.0;
+    for (long k = 0; k < samples; k++) {
+        angle_tracker_update(&t, &tune, (float)DT_S, (float)(sigma_deg * gauss()));
+        if (k == warm) {
+            r0 = t.restarts;
+        } else if (k > warm) {
+            worst_deg = fmax(worst_deg, fabs(t.out_deg));
+            if (t.n >= 5.0f) {
+                worst_rate_dpm = fmax(worst_rate_dpm, fabs(60.0 * t.rate_dps));
+            }
+        }
+    }
+    printf("rest %.0f h at sigma %.2f deg: %u restarts after the first minute; worst output %.3f deg, worst rate "
+           "%.1f deg/min\n",
+           hours, sigma_deg, t.restarts - r0, worst_deg, worst_rate_dpm);
+}
+
 int main(int argc, char **argv)
 {
     const int runs = argc > 1 ? atoi(argv[1]) : 100;
@@ -120,5 +147,7 @@ int main(int argc, char **argv)
     const double hours = rest_runs * (double)rest_samples * DT_S / 3600.0;
     printf("at rest: %.0f restarts in %.1f h at 50 Hz (%d runs of %d samples from a reset): one per %.1f h\n",
            false_restarts, hours, rest_runs, rest_samples, false_restarts > 0 ? hours / false_restarts : INFINITY);
+    rest_steady(0.05, runs);
+    rest_steady(0.3, runs);
     return 0;
 }

@@ -10,14 +10,19 @@
 /* Time constant of the noise-variance estimate once it has warmed up (s). */
 #define NOISE_TAU_S 2.0f
 /* Page's CUSUM of the normalised innovations r: S+ = max(0, S+ + r - k), S- likewise for -r;
- * a restart when either passes h = CUSUM_GATE_PER_SIGMA * gate. k = 0.5 is tuned to a
- * persistent shift of one innovation standard deviation; at the default gate (h = 12) a
- * false restart at rest comes about once in 4 h at 50 Hz (measured; h = 10: 45 min), while the eased
- * stop of a move at 0.3 deg of noise is seen within a few tenths of a second: the earlier
- * exponential mean of r (weight 0.2) missed it and left up to 0.35 deg in a 2 s hold. */
+ * a restart (from the last two samples, as the gate's) when either passes
+ * h = CUSUM_GATE_PER_SIGMA * gate. k = 0.5 is tuned to a persistent shift of one innovation
+ * standard deviation. At the default gate (h = 14) the eased stop of a move at 0.3 deg of
+ * noise is seen within a few tenths of a second (the earlier exponential mean of r, weight
+ * 0.2, missed it and left up to 0.36 deg in a 2 s hold), and a false restart at rest is
+ * rare: 1 in 200 h of continuous rest, 7 in 111 h of 20 s runs from a reset
+ * (tools/bench_settle.c; h = 12: 11 in 100 h). Not before 2 s of noise estimate: a young
+ * one misjudges r. Restarting instead from the line since the CUSUM was last zero was
+ * tried: it softens the rate spike of a false restart at rest, but near a stop that line
+ * holds the end of the move and biases the hold (0.31 deg at pitch 60 deg, 5 mg). */
 #define CUSUM_DRIFT 0.5f
-#define CUSUM_GATE_PER_SIGMA 2.4f
-#define CUSUM_MIN_NOISE_COUNT 50.0f
+#define CUSUM_GATE_PER_SIGMA 2.8f
+#define CUSUM_MIN_NOISE_COUNT 100.0f
 /* No gate at all before this many second differences (a noise estimate from fewer is too rough). */
 #define GATE_MIN_NOISE_COUNT 10.0f
 /* Slope shrinkage of the reported angle, in slope standard deviations. */

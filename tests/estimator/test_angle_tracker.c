@@ -165,8 +165,8 @@ static void test_eased_stop_under_noise_leaves_no_bias(void **state)
     double rms = sqrt(s2 / holds), ideal = sigma / sqrt(75.0);
     print_message("eased stops: hold-mean RMS %.4f (raw mean %.4f), worst %.4f over %d holds\n", rms, ideal, worst,
                   holds);
-    assert_true(rms < 1.3 * ideal);
-    assert_true(worst < 5.0 * ideal);
+    assert_true(rms < 1.4 * ideal);   /* 300 seeds: up to 1.23x; the old estimator 2.99x */
+    assert_true(worst < 8.0 * ideal); /* 300 seeds: up to 6.7x; the old estimator >= 12.8x */
 }
 
 /* E[g(u)^2] for u ~ N(0,1), g(u) = u^3/(u^2+4): the slope the rest output keeps, in slope
@@ -221,7 +221,8 @@ static void test_rest_variance_matches_least_squares(void **state)
 }
 
 /* Long rest: the window stops at memory_s; the noise settles at the fixed-gain level and no
- * false restarts happen (5 sigma gate: one every ~10 h at 50 Hz). */
+ * false restarts happen (gate and CUSUM together: about one in 100-200 h at 50 Hz,
+ * tools/bench_settle.c). */
 static void test_long_rest_no_false_restarts(void **state)
 {
     (void)state;

@@ -31,7 +31,7 @@ endforeach()
 # Issue 2: all 24 mountings, output in the carrier frame, hold means from 0.5 s after each
 # eased move stops. (Issue 13 had to skip 1 s: its estimator kept the end of the move in
 # the window, 0.032° in one mounting at 0.5 s; the CUSUM restart of issue 10 leaves
-# 0.016° heading / 0.009° tilt at worst over the 24.)
+# 0.021° heading / 0.009° tilt at worst over the 24.)
 set(index 0)
 foreach(mount ${MOUNTS})
     replay_test(replay_mount_${index} --scenario ${SCN}/mount_check.scn --set mount=${mount}

@@ -8,8 +8,8 @@
  * n_max = memory_s / dt samples and then fades with the gains of n_max. The window restarts
  * from the last two samples (n = 2) when the measurement leaves the model: two innovations
  * in a row beyond gate_sigma standard deviations on the same side (a single one is held
- * back as an outlier), or a one-sided CUSUM of the normalised innovations (drift 0.5)
- * beyond 2.4 gate_sigma: a change of rate too gradual for any single sample, such as the
+ * back as an outlier), or either of two one-sided CUSUMs of the normalised innovations
+ * (drift 0.5) beyond 2.8 gate_sigma: a change of rate too gradual for any single sample, such as the
  * eased stop of a move under noise, which would otherwise stay in the window and bias the
  * rest that follows. The noise the gate is measured in is estimated on line from the
  * second differences of the measurements (variance 6 sigma^2 for white noise, zero for any
