@@ -68,7 +68,7 @@ float cal_plane_heading_gap_deg(const struct onsite_params *p, const vec3f_t *ma
 
 float cal_plane_points_missing_gap_deg(float gap_deg, int n)
 {
-    return (n < 1) ? gap_deg : fmaxf(gap_deg - 360.0f / (float)n, 0.0f);
+    return (n < 2) ? gap_deg : fmaxf(gap_deg - 360.0f / (float)n, 0.0f);
 }
 
 float cal_plane_deviation_predict_max_deg(float rms_deg, int n, float point_noise_deg)

@@ -245,7 +245,7 @@ enum cal_reason session_plane_finish(struct cal_session *s, const struct compass
         float gap = 0.0f;
         if (s->mode == ONSITE_PLANE_CIRCLE) {
             gap = cal_turn_bins_gap_deg(&s->tracker.bins);
-        } else if (n_points > 0) {
+        } else {
             gap = cal_plane_points_missing_gap_deg(
                 cal_plane_heading_gap_deg(&s->result.params, s->plane_points.mag_carrier_ut,
                                           s->plane_points.acc_carrier_g, n_points),

@@ -126,7 +126,8 @@ static void points_missing_gap(void **state)
     assert_float_equal(cal_plane_points_missing_gap_deg(45.0f, 8), 0.0f, 0.0f);
     assert_float_equal(cal_plane_points_missing_gap_deg(30.0f, 8), 0.0f, 0.0f);
     assert_float_equal(cal_plane_points_missing_gap_deg(270.0f, 8), 225.0f, 1e-4f);
-    assert_float_equal(cal_plane_points_missing_gap_deg(100.0f, 0), 100.0f, 0.0f);
+    assert_float_equal(cal_plane_points_missing_gap_deg(360.0f, 0), 360.0f, 0.0f);
+    assert_float_equal(cal_plane_points_missing_gap_deg(360.0f, 1), 360.0f, 0.0f);
     mat3f_t w = {{{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}}};
     const float even = cal_plane_predict_max_deg(0.1f, &w, cal_plane_points_missing_gap_deg(45.0f, 8), 0, 0);
     assert_float_equal(even, CAL_PREDICT_MAX_FACTOR * 0.1f, 1e-5f);

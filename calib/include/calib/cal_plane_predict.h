@@ -52,7 +52,7 @@ float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap
 float cal_plane_heading_gap_deg(const struct onsite_params *p, const vec3f_t *mag_ut, const vec3f_t *acc_g, int n);
 /* The part of the largest heading gap of n points that is missing coverage: n points evenly
  * spread leave 360/n between them, which the fit's term (p/n) already counts, so only a
- * gap beyond that widens the figure. gap_deg for n < 1. */
+ * gap beyond that widens the figure. gap_deg itself for n < 2 (one point covers nothing). */
 float cal_plane_points_missing_gap_deg(float gap_deg, int n);
 
 /* The reported figure (deg) of PLANE_POINTS with reference headings: the deviation curve
