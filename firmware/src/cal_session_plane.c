@@ -242,15 +242,12 @@ enum cal_reason session_plane_finish(struct cal_session *s, const struct compass
         struct cal_quality *q = &s->result.quality;
         /* The heading gap: PLANE_CIRCLE's turn (the tracker's bins), or the points'. */
         const int n_points = s->plane_points.n;
-        float gap = 0.0f;
-        if (s->mode == ONSITE_PLANE_CIRCLE) {
-            gap = cal_turn_bins_gap_deg(&s->tracker.bins);
-        } else {
-            gap = cal_plane_points_missing_gap_deg(
-                cal_plane_heading_gap_deg(&s->result.params, s->plane_points.mag_carrier_ut,
-                                          s->plane_points.acc_carrier_g, n_points),
-                n_points);
-        }
+        const float gap = (s->mode == ONSITE_PLANE_CIRCLE)
+                              ? cal_turn_bins_gap_deg(&s->tracker.bins)
+                              : cal_plane_points_missing_gap_deg(
+                                    cal_plane_heading_gap_deg(&s->result.params, s->plane_points.mag_carrier_ut,
+                                                              s->plane_points.acc_carrier_g, n_points),
+                                    n_points);
         int deck = (s->mode == ONSITE_PLANE_CIRCLE) && s->deck.used;
         float fit_deg = q->heading_error_deg;
         if (s->mode == ONSITE_PLANE_POINTS && n_points > 0) {
