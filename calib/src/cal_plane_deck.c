@@ -26,6 +26,8 @@
 
 /* θ: W11, W12, W21, W22, W13, W23, W31, W32, W33, h/s (3). */
 enum { T_W11, T_W12, T_W21, T_W22, T_W13, T_W23, T_W31, T_W32, T_W33, T_HX, T_HY, T_HZ };
+/* The row of W a θ index T_W11..T_W33 belongs to. */
+#define W_ROW(k) ((k) == T_W11 || (k) == T_W12 || (k) == T_W13 ? 0 : ((k) >= T_W31 ? 2 : 1))
 /* Weak prior (1 σ, rad) on the rotation about the vertical, (W12 − W21)/2. */
 #define PRIOR_SIGMA_ROT 0.05f
 
@@ -390,26 +392,71 @@ enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct
 }
 
 
+/* v = ½∇N at θ (v not NULL), N the field noise's expected share of the weighted sum
+ * (cal_plane_deck.h): per sample σ²·|W₃|² in the dip rows and σ²·Σᵢ Dᵢ·|Wᵢ|² in the
+ * magnitude rows, D = E[b̂b̂ᵀ] = (cos²dip/2, cos²dip/2, sin²dip) over the turn (level frame
+ * ≈ carrier within the deck's tilts). Row i of W gets (n·wm²·Dᵢ + [i = 3]·n·wd²)·σ²·Wᵢ, h
+ * nothing; σ² is the plain solution's (noise_var). v NULL: returns σ² at θ from the
+ * magnitude rows' RMS rm there, rm²/Σᵢ Dᵢ|Wᵢ|² (the corrected field's noise along b̂). The
+ * noise and the weights stay fixed while the correction iterates: re-estimated from the
+ * growing misfit, they would run away with it. */
+static float noise_share(const struct cal_plane_deck_problem *p, const float *t, float rm, float *v)
+{
+    const float dd[3] = {0.5f * (1.0f - p->sin2_dip), 0.5f * (1.0f - p->sin2_dip), p->sin2_dip};
+    float tr_d = 0.0f;
+    for (int k = T_W11; k <= T_W33; k++) {
+        tr_d += dd[W_ROW(k)] * t[k] * t[k];
+    }
+    if (v == NULL) {
+        return rm * rm / tr_d;
+    }
+    const float var = p->noise_var;
+    const float km = (float)p->mag->count * p->wm * p->wm * var;
+    const float kd = (float)p->dip->h.count * p->wd * p->wd * var;
+    memset(v, 0, sizeof(float) * NP);
+    if (!(isfinite(km) && isfinite(kd))) {
+        return 0.0f;   /* no noise known: no share */
+    }
+    for (int k = T_W11; k <= T_W33; k++) {
+        v[k] = (km * dd[W_ROW(k)] + ((W_ROW(k) == 2) ? kd : 0.0f)) * t[k];
+    }
+    return var;
+}
+
 /* One Gauss–Newton iteration with the current priors (the loop body of the one-go run),
  * in two halves: the weights and the magnitude rows, then the dip and prior rows and the
  * step. The second returns 1 when the run goes on, 0 when it converged, -1 on a
  * non-finite step. */
 static void gauss_newton_first_half(struct cal_plane_deck_problem *p, const float *t, float *tri)
 {
-    float rm, rd;
-    block_rms(p, t, &rm, &rd);
-    p->wm = 1.0f / fmaxf(rm, SIGMA_FLOOR_UT);
-    p->wd = 1.0f / fmaxf(rd, SIGMA_FLOOR_UT);
+    if (!p->debias) {   /* DEBIAS keeps the plain solution's weights and noise */
+        float rm, rd;
+        block_rms(p, t, &rm, &rd);
+        p->wm = 1.0f / fmaxf(rm, SIGMA_FLOOR_UT);
+        p->wd = 1.0f / fmaxf(rd, SIGMA_FLOOR_UT);
+    }
     build_mag(p, t, tri);
 }
 
 static int gauss_newton_second_half(struct cal_plane_deck_problem *p, float *t, float *tri)
 {
     build_rest(p, t, 1, tri);
+    /* DEBIAS: the noise's share out of the objective, Rᵀ·y = v (y 0 otherwise). */
+    float y[NP] = {0};
+    if (p->debias) {
+        (void)noise_share(p, t, 0.0f, y);
+        for (int i = 0; i < NP; i++) {
+            for (int k = 0; k < i; k++) {
+                y[i] -= tri[linalg_tri_index(NCOL, k, i)] * y[k];
+            }
+            const float d = tri[linalg_tri_index(NCOL, i, i)];
+            y[i] = (fabsf(d) > 1e-20f) ? y[i] / d : 0.0f;
+        }
+    }
     float delta[NP] = {0};
     float big = 0.0f;
     for (int i = NP - 1; i >= 0; i--) {
-        float s = -tri[linalg_tri_index(NCOL, i, NP)];
+        float s = y[i] - tri[linalg_tri_index(NCOL, i, NP)];
         for (int k = i + 1; k < NP; k++) {
             s -= tri[linalg_tri_index(NCOL, i, k)] * delta[k];
         }
@@ -473,6 +520,73 @@ static int hold_decision(struct cal_plane_deck_work *w)
     return hold;
 }
 
+/* The DEBIAS run starts from the plain solution, kept in t_ref. */
+static void debias_begin(struct cal_plane_deck_work *w)
+{
+    struct cal_plane_deck_problem *p = &w->p;
+    memcpy(w->t_ref, w->t, sizeof w->t_ref);
+    /* The weights and the noise at the plain solution itself (the last iteration's were
+     * taken one step before), the dip from its mean vertical. */
+    float rm, rd;
+    block_rms(p, w->t, &rm, &rd);
+    p->wm = 1.0f / fmaxf(rm, SIGMA_FLOOR_UT);
+    p->wd = 1.0f / fmaxf(rd, SIGMA_FLOOR_UT);
+    mat3f_t wt;
+    vec3f_t h;
+    unpack(p, w->t, &wt, &h);
+    struct onsite_params b;
+    onsite_params_from_hard_soft(&b, &wt, h);
+    float vert = NAN, vert_var = NAN;
+    (void)cal_plane_vertical_stats(p->dip, &b, &vert, &vert_var);
+    p->sin2_dip = fminf(vert * vert / (p->field_ut * p->field_ut), 1.0f);
+    p->noise_var = noise_share(p, w->t, rm, NULL);
+    p->debias = 1;
+    w->phase = CAL_DECK_PHASE_DEBIAS;
+}
+
+int cal_plane_deck_debias_ok(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr,
+                             float field_ut, int converged)
+{
+    float dw = 0.0f, ww = 0.0f;
+    mat3f_t sym;
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            const float d = w_corr->m[i][j] - w_plain->m[i][j];
+            dw += d * d;
+            ww += w_plain->m[i][j] * w_plain->m[i][j];
+            sym.m[i][j] = 0.5f * (w_corr->m[i][j] + w_corr->m[j][i]);
+        }
+    }
+    const vec3f_t dh = vec3f_sub(h_corr, h_plain);
+    const float lim = CAL_DECK_DEBIAS_MAX_REL * CAL_DECK_DEBIAS_MAX_REL;
+    float emin, emax;
+    struct onsite_params params;
+    onsite_params_from_hard_soft(&params, w_corr, h_corr);
+    return converged && dw <= lim * ww && vec3f_dot(dh, dh) <= lim * field_ut * field_ut &&
+           ellipsoid_w_eig_range(&sym, &emin, &emax) == 0 && onsite_params_valid(&params);
+}
+
+/* The end of the DEBIAS run: the corrected θ stays when the guard accepts it; else the
+ * plain solution comes back and t_ref keeps the rejected one (the figure's shift). */
+static void debias_guard(struct cal_plane_deck_work *w, int converged)
+{
+    struct cal_plane_deck_problem *p = &w->p;
+    p->debias = 0;
+    mat3f_t w0, w1;
+    vec3f_t h0, h1;
+    unpack(p, w->t_ref, &w0, &h0);
+    unpack(p, w->t, &w1, &h1);
+    if (cal_plane_deck_debias_ok(&w0, h0, &w1, h1, p->field_ut, converged)) {
+        w->info->debiased = 1;
+        return;
+    }
+    for (int k = 0; k < NP; k++) {
+        const float c = w->t[k];
+        w->t[k] = w->t_ref[k];
+        w->t_ref[k] = c;
+    }
+}
+
 /* The iterating stages are noinline: with LTO their frames would otherwise join the solve
  * job's step frame, which is on the stack under every other mode's stages too. */
 __attribute__((noinline)) int cal_plane_deck_iterate(struct cal_plane_deck_work *w)
@@ -482,7 +596,8 @@ __attribute__((noinline)) int cal_plane_deck_iterate(struct cal_plane_deck_work 
         w->phase = start(w) ? CAL_DECK_PHASE_FIRST_RUN : CAL_DECK_PHASE_DONE;
         return w->phase != CAL_DECK_PHASE_DONE;
     case CAL_DECK_PHASE_FIRST_RUN:
-    case CAL_DECK_PHASE_SECOND_RUN: {
+    case CAL_DECK_PHASE_SECOND_RUN:
+    case CAL_DECK_PHASE_DEBIAS: {
         if (!w->half) {
             gauss_newton_first_half(&w->p, w->t, w->tri);
             w->half = 1;
@@ -490,17 +605,27 @@ __attribute__((noinline)) int cal_plane_deck_iterate(struct cal_plane_deck_work 
         }
         w->half = 0;
         int more = gauss_newton_second_half(&w->p, w->t, w->tri);
-        if (more < 0) {
+        const int debias = (w->phase == CAL_DECK_PHASE_DEBIAS);
+        if (more < 0 && !debias) {
             (void)work_fail(w, CAL_FAIL_NUMERICAL);
             return 0;
         }
         w->it++;
-        if (more && w->it < GN_ITER) {
+        if (more > 0 && w->it < (debias ? CAL_DECK_DEBIAS_ITER : GN_ITER)) {
             return 1;
         }
         w->it = 0;
-        w->phase = (w->phase == CAL_DECK_PHASE_FIRST_RUN) ? CAL_DECK_PHASE_HOLD : CAL_DECK_PHASE_FINISH;
-        return w->phase != CAL_DECK_PHASE_FINISH;
+        if (debias) {
+            debias_guard(w, more == 0);
+            w->phase = CAL_DECK_PHASE_FINISH;
+            return 0;
+        }
+        if (w->phase == CAL_DECK_PHASE_FIRST_RUN) {
+            w->phase = CAL_DECK_PHASE_HOLD;
+        } else {
+            debias_begin(w);
+        }
+        return 1;
     }
     case CAL_DECK_PHASE_HOLD:
         if (!w->half) {
@@ -509,8 +634,12 @@ __attribute__((noinline)) int cal_plane_deck_iterate(struct cal_plane_deck_work 
             return 1;
         }
         w->half = 0;
-        w->phase = hold_decision(w) ? CAL_DECK_PHASE_SECOND_RUN : CAL_DECK_PHASE_FINISH;
-        return w->phase != CAL_DECK_PHASE_FINISH;
+        if (hold_decision(w)) {
+            w->phase = CAL_DECK_PHASE_SECOND_RUN;
+        } else {
+            debias_begin(w);
+        }
+        return 1;
     default:
         return 0;
     }
@@ -562,55 +691,6 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
     return CAL_OK;
 }
 
-/* The reference solution of the figure's systematic part (cal_plane_deck.h): the solution
- * less the first-order bias of the field noise in both blocks, θ_ref = θ + C·v. A
- * sample's noise enters the dip residual through the vertical row, σ²·|W₃|² (g ≈ the
- * carrier's z axis within the deck's tilts), and the magnitude residual through b̂ᵀ·W,
- * σ²·b̂ᵀWWᵀb̂, on average over the turn σ²·Σᵢ Dᵢ·|Wᵢ|² with D = E[b̂b̂ᵀ] = (cos²dip/2,
- * cos²dip/2, sin²dip): at high dip mostly the vertical row again. σ² from rm (the magnitude
- * rows' per-sample RMS: the corrected field's noise). Summed over the samples with the
- * block weights, the noise adds N(θ) to the objective, whose minimum moves by −½·C·∇N =
- * −C·v: v on row i of W is (n·(rm·wm)²·Dᵢ/ΣDⱼ|Wⱼ|² + [i = 3]·n·(rm·wd)²/|W₃|²)·Wᵢ (C: the
- * weighted rows' covariance, as the figure's). Needs the covariance (w->cov). */
-static void reference_solution(struct cal_plane_deck_work *w)
-{
-    static const int rows[3][3] = {{T_W11, T_W12, T_W13}, {T_W21, T_W22, T_W23}, {T_W31, T_W32, T_W33}};
-    const float *t = w->t;
-    float rm, rd;
-    block_rms(&w->p, t, &rm, &rd);
-    memcpy(w->t_ref, t, sizeof w->t_ref);
-    /* E[b̂b̂ᵀ] over the turn (level frame ≈ carrier within the deck's tilts). */
-    const float f2 = w->horiz_fit * w->horiz_fit + w->vert_fit * w->vert_fit;
-    const float s2 = w->vert_fit * w->vert_fit / f2;
-    const float dd[3] = {0.5f * (1.0f - s2), 0.5f * (1.0f - s2), s2};
-    float row_sq[3], tr_d = 0.0f;
-    for (int r = 0; r < 3; r++) {
-        row_sq[r] = t[rows[r][0]] * t[rows[r][0]] + t[rows[r][1]] * t[rows[r][1]] + t[rows[r][2]] * t[rows[r][2]];
-        tr_d += dd[r] * row_sq[r];
-    }
-    /* The triangle's block weights wm, wd (≈ 1/rm, 1/rd): N is in the weighted sum's units,
-     * as C. */
-    const float kd = (float)w->p.dip->h.count * (rm * w->p.wd) * (rm * w->p.wd) / row_sq[2];
-    const float km = (float)w->p.mag->count * (rm * w->p.wm) * (rm * w->p.wm) / tr_d;
-    if (!(isfinite(kd) && isfinite(km) && kd > 0.0f && km > 0.0f)) {
-        return;   /* no noise to speak of (or none known): no shift */
-    }
-    float v[NP] = {0};
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) {
-            const int k = rows[r][c];
-            v[k] = (km * dd[r] + ((r == 2) ? kd : 0.0f)) * t[k];
-        }
-    }
-    for (int i = 0; i < NP; i++) {
-        float d = 0.0f;
-        for (int k = 0; k < T_HX; k++) {
-            d += cov_at(w->cov, i, k) * v[k];
-        }
-        w->t_ref[i] += d;
-    }
-}
-
 __attribute__((noinline)) int cal_plane_deck_predict_begin(struct cal_plane_deck_work *w)
 {
     if (w->phase != CAL_DECK_PHASE_PREDICT_BEGIN) {
@@ -632,7 +712,6 @@ __attribute__((noinline)) int cal_plane_deck_predict_begin(struct cal_plane_deck
     w->shift_max_deg = 0.0f;
     w->count = 0;
     w->attitude = 0;
-    reference_solution(w);
     /* W⁻¹ after the covariance: it shares the triangle's memory, now read. */
     w->phase = mat3f_inverse(&wt, &w->winv, 1e-6f) ? CAL_DECK_PHASE_PREDICT : CAL_DECK_PHASE_PREDICTED;
     w->sigma_deg = NAN;
@@ -679,7 +758,7 @@ static void predict_attitude(struct cal_plane_deck_work *w, int index)
     }
     w->ss += fmaxf(var, 0.0f);
     w->count++;
-    /* The systematic part: the reported against the reference solution (cal_plane_deck.h). */
+    /* The systematic part: the other solution of the bias correction (cal_plane_deck.h). */
     const float shift = fabsf(angle_wrap_180(heading_with(p, w->t_ref, m, g) - h0));
     if (isfinite(shift)) {
         w->shift_max_deg = fmaxf(w->shift_max_deg, shift);
@@ -697,8 +776,9 @@ __attribute__((noinline)) int cal_plane_deck_predict(struct cal_plane_deck_work 
     if (w->attitude < CAL_DECK_PREDICT_ATTITUDES) {
         return 1;
     }
-    /* The systematic shift in quadrature with the max figure (cal_plane_deck.h). */
-    const float shift_1sigma = w->shift_max_deg / CAL_PLANE_DECK_MAX_FACTOR;
+    /* The systematic shift in quadrature with the max figure (cal_plane_deck.h): the whole
+     * bias when the correction was not applied, nothing when it was. */
+    const float shift_1sigma = w->info->debiased ? 0.0f : w->shift_max_deg / CAL_PLANE_DECK_MAX_FACTOR;
     w->sigma_deg = sqrtf(w->ss / (float)w->count + shift_1sigma * shift_1sigma);
     w->phase = CAL_DECK_PHASE_PREDICTED;
     return 0;

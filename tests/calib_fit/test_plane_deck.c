@@ -289,18 +289,20 @@ static void predicted_figure_parts(void **state)
     assert_true(isnan(cal_plane_predict_max_deg(NAN, &w, 0.0f, 0, 0)));
 }
 
-/* The dip rows' noise bias (cal_plane_deck.h): at 70° of dip the noise in gᵀ·W·(m − h)
- * shrinks the vertical row, and the heading at ±10° shows it. Its size goes as σ²: 200 nT
- * gives about 4× the shift of 100 nT (a least-squares bias, not a spread, which would go
- * as σ). Over a few turns at 200 nT the measured error is above what the covariance alone
- * would report (3.85 σ_cov) and within the band of the reported figure. */
-static void noise_bias_at_high_dip(void **state)
+/* The noise bias (cal_plane_deck.h): at 70° of dip the field noise in both blocks shrinks
+ * the fit's vertical row, and the heading at ±10° shows it: the plain least-squares fit is
+ * 2.6-2.8° off on these turns at 200 nT (0.7° from its covariance alone). With the noise's
+ * share taken out of the objective the fit is within 1° of the true distortion on every
+ * seed, the correction's size (shift_deg) goes as σ² (200 nT about 4× 100 nT: a bias, a
+ * spread would go as σ), and the figure, which no longer carries the removed bias, still
+ * bounds the error (0.5-1.5×, +0.08° over four turns). */
+static void noise_bias_removed_at_high_dip(void **state)
 {
     (void)state;
     struct synth_distortion d;
     deck_dip_deg = 70.0;
     deck_distortion(&d, 0.0);
-    double shift[2] = {0.0, 0.0}, err_sum = 0.0, cov_sum = 0.0, rep_sum = 0.0;
+    double shift[2] = {0.0, 0.0}, err_sum = 0.0, rep_sum = 0.0;
     const double noise[2] = {0.1, 0.2};
     for (int ni = 0; ni < 2; ni++) {
         deck_noise_ut = noise[ni];
@@ -309,30 +311,69 @@ static void noise_bias_at_high_dip(void **state)
             struct cal_result res;
             struct cal_deck_info info;
             assert_int_equal(solve_turn(&turn_buf, &res, &info), CAL_OK);
+            assert_int_equal(info.debiased, 1);
             shift[ni] += info.shift_deg;
             if (ni == 1) {
                 double err = max_error_deg(&d, &res.params, 10.0);
-                float s_cov = sqrtf(fmaxf(info.heading_sigma_deg * info.heading_sigma_deg -
-                                          (info.shift_deg / CAL_PLANE_DECK_MAX_FACTOR) *
-                                              (info.shift_deg / CAL_PLANE_DECK_MAX_FACTOR), 0.0f));
                 float reported = cal_plane_predict_max_deg(info.heading_sigma_deg, &res.params.a, 0.0f,
                                                            info.rotation_fitted, 1);
-                printf("dip 70, 200 nT, seed %llu: max error %.3f, covariance alone %.3f, shift %.3f, reported %.3f\n",
-                       seed, err, (double)(CAL_PLANE_DECK_MAX_FACTOR * s_cov), (double)info.shift_deg,
-                       (double)reported);
+                printf("dip 70, 200 nT, seed %llu: max error %.3f within ±10, correction %.3f, reported %.3f\n", seed,
+                       err, (double)info.shift_deg, (double)reported);
+                assert_true(err <= 1.0);
                 err_sum += err;
-                cov_sum += CAL_PLANE_DECK_MAX_FACTOR * s_cov;
                 rep_sum += reported;
             }
         }
     }
     deck_dip_deg = 45.6;
     deck_noise_ut = 0.03;
-    printf("shift 100 nT %.3f, 200 nT %.3f (ratio %.2f); mean error %.3f, covariance alone %.3f, reported %.3f\n",
-           shift[0] / 4, shift[1] / 4, shift[1] / shift[0], err_sum / 4, cov_sum / 4, rep_sum / 4);
+    printf("correction 100 nT %.3f, 200 nT %.3f (ratio %.2f); mean error %.3f, reported %.3f\n", shift[0] / 4,
+           shift[1] / 4, shift[1] / shift[0], err_sum / 4, rep_sum / 4);
     assert_true(shift[1] / shift[0] > 3.5 && shift[1] / shift[0] < 7.0);
-    assert_true(err_sum > 1.5 * cov_sum + 0.08);
     assert_true(0.5 * rep_sum - 0.08 <= err_sum && err_sum <= 1.5 * rep_sum + 0.08);
+}
+
+/* The correction's guard, on constructed solutions: a small correction that keeps W
+ * positive definite passes; one that did not converge, a large one (W or h), one whose W
+ * turns an axis over, and one with invalid parameters are refused. */
+static void debias_guard_refuses_bad_corrections(void **state)
+{
+    (void)state;
+    const mat3f_t w0 = {{{1.05f, 0.02f, -0.01f}, {0.02f, 0.96f, 0.01f}, {-0.01f, 0.01f, 0.97f}}};
+    const vec3f_t h0 = vec3f(-7.4f, -1.5f, 1.0f);
+    const float field = 49.8f;
+    mat3f_t w1 = w0;
+    w1.m[2][2] = 1.03f;   /* +6 % on the vertical scale, hz + 5 µT: the 70° case's size */
+    const vec3f_t h1 = vec3f(-7.6f, -1.2f, 6.0f);
+    assert_int_equal(cal_plane_deck_debias_ok(&w0, h0, &w1, h1, field, 1), 1);
+    assert_int_equal(cal_plane_deck_debias_ok(&w0, h0, &w1, h1, field, 0), 0);
+    /* |ΔW| = 0.6 against |W| ≈ 1.7: over a quarter. */
+    mat3f_t big = w0;
+    big.m[2][2] = 1.57f;
+    assert_int_equal(cal_plane_deck_debias_ok(&w0, h0, &big, h0, field, 1), 0);
+    /* 15 µT of hard iron moved against 49.8 µT of field. */
+    assert_int_equal(cal_plane_deck_debias_ok(&w0, h0, &w0, vec3f(-7.4f, -1.5f, 16.0f), field, 1), 0);
+    /* A small change that turns an axis over: the iron turned 89° about the vertical is
+     * still positive definite in its symmetric part (cos 89° > 0), 91° is not, with det 1
+     * and a change of 0.05 either way; 88° passes. */
+    const float c89 = cosf(89.0f * 3.14159265f / 180.0f), s89 = sinf(89.0f * 3.14159265f / 180.0f);
+    const float c91 = cosf(91.0f * 3.14159265f / 180.0f), s91 = sinf(91.0f * 3.14159265f / 180.0f);
+    const float c88 = cosf(88.0f * 3.14159265f / 180.0f), s88 = sinf(88.0f * 3.14159265f / 180.0f);
+    const mat3f_t r89 = {{{c89, -s89, 0.0f}, {s89, c89, 0.0f}, {0.0f, 0.0f, 1.0f}}};
+    const mat3f_t r91 = {{{c91, -s91, 0.0f}, {s91, c91, 0.0f}, {0.0f, 0.0f, 1.0f}}};
+    const mat3f_t r88 = {{{c88, -s88, 0.0f}, {s88, c88, 0.0f}, {0.0f, 0.0f, 1.0f}}};
+    assert_int_equal(cal_plane_deck_debias_ok(&r89, h0, &r88, h0, field, 1), 1);
+    assert_int_equal(cal_plane_deck_debias_ok(&r89, h0, &r91, h0, field, 1), 0);
+    /* det(W) below the valid range (onsite_params_valid: 0.2): refused even when small. */
+    const mat3f_t small_det = {{{0.59f, 0.0f, 0.0f}, {0.0f, 0.59f, 0.0f}, {0.0f, 0.0f, 0.59f}}};   /* det 0.205 */
+    mat3f_t smaller = small_det;
+    smaller.m[0][0] = smaller.m[1][1] = smaller.m[2][2] = 0.58f;   /* det 0.195 */
+    assert_int_equal(cal_plane_deck_debias_ok(&small_det, h0, &small_det, h0, field, 1), 1);
+    assert_int_equal(cal_plane_deck_debias_ok(&small_det, h0, &smaller, h0, field, 1), 0);
+    /* Non-finite corrections never pass. */
+    mat3f_t nan_w = w0;
+    nan_w.m[0][1] = NAN;
+    assert_int_equal(cal_plane_deck_debias_ok(&w0, h0, &nan_w, h0, field, 1), 0);
 }
 
 int main(void)
@@ -344,7 +385,8 @@ int main(void)
         cmocka_unit_test(acceleration_refused),
         cmocka_unit_test(too_few_samples),
         cmocka_unit_test(predicted_figure_parts),
-        cmocka_unit_test(noise_bias_at_high_dip),
+        cmocka_unit_test(noise_bias_removed_at_high_dip),
+        cmocka_unit_test(debias_guard_refuses_bad_corrections),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -95,23 +95,34 @@ struct cal_deck_info {
     float dip_rms;            /* RMS dip residual / field after the fit */
     float heading_sigma_deg;  /* 1-σ RMS heading error from the covariance, level and tilted,
                                * with the systematic shift (below) */
-    float shift_deg;          /* largest heading shift of the noise bias over the test
-                               * attitudes (below) */
+    float shift_deg;          /* largest heading shift between the plain least-squares
+                               * and the bias-corrected solution over the test attitudes */
+    int debiased;             /* 1: the noise bias was removed (below); 0: the plain
+                               * least-squares solution (the correction failed a guard) */
 };
-/* The figure's systematic part: the errors-in-variables bias. The covariance gives the
- * spread about what the fit converges to, not how far that point is from the truth. The
- * field noise enters both blocks' residuals through W: the dip rows' gᵀ·W·(m − h) through
- * the vertical row W₃ (variance σ²·|W₃|²), the magnitude rows' through b̂ᵀ·W (σ²·b̂ᵀWWᵀb̂,
- * mostly W₃ again at high dip). So the sum of squares rewards a smaller W₃: the bias of
- * least squares with noise in the regressors. Its first-order size is −½·C·∇N, N the
- * noise's share of the weighted sum. It is ∝ σ² (nothing at 20 nT), and at a tilt τ the
- * vertical-scale error k it leaves moves the heading by ≈ k·tan(dip)·sin τ (degrees for
- * 200 nT at 60-70° of dip). The figure takes the largest heading difference s between the
- * solution θ and θ_ref = θ with the bias removed, over the test attitudes. That is a
- * systematic shift, not a spread, so it goes in quadrature with the max figure: the 1-σ
- * figure becomes √(σ² + (s / CAL_PLANE_DECK_MAX_FACTOR)²). (The fit itself is unchanged:
- * removing the bias from θ is the better fix, not made here.) O(12·9) once, one more
- * heading per test attitude. */
+/* The errors-in-variables bias, and its removal. The field noise enters both blocks'
+ * residuals through W: the dip rows' gᵀ·W·(m − h) through the vertical row W₃ (variance
+ * σ²·|W₃|²), the magnitude rows' through b̂ᵀ·W (σ²·b̂ᵀWWᵀb̂, mostly W₃ again at high dip). So
+ * the plain sum of squares rewards a smaller W₃ (least squares with noise in the
+ * regressors), along the direction only the tilts determine (the fit's vertical against
+ * its horizontal scale, with hz). The bias is ∝ σ², and at a tilt τ the vertical-scale
+ * error k it leaves moves the heading by ≈ k·tan(dip)·sin τ (2.6-2.8° at 70° of dip and
+ * 200 nT). It is removed in the sense of adjusted least squares: the noise's expected share
+ * N(θ) of the weighted sum is taken out of the objective, whose stationary point solves
+ * Jᵀr = ½∇N = v. After the plain Gauss–Newton runs, a third run (DEBIAS) steps
+ * R·δ = −Qᵀr + R⁻ᵀ·v on the same triangle (one more triangular solve), with the weights,
+ * σ² and the dip fixed at the plain solution; its first step is the first-order correction
+ * θ + C·v. Held terms stay held. Guard (cal_plane_deck_debias_ok): the run converged within
+ * CAL_DECK_DEBIAS_ITER iterations, the correction is small, the corrected W's symmetric part
+ * is positive definite and the parameters are valid; otherwise the plain solution stays
+ * (info->debiased = 0).
+ * The figure's systematic part: s, the largest heading difference between the plain and
+ * the corrected solution over the test attitudes. Not applied, the whole bias s is a
+ * systematic shift, in quadrature with the max figure: the 1-σ figure becomes
+ * √(σ² + (s / CAL_PLANE_DECK_MAX_FACTOR)²). Applied, nothing is left of it to first order,
+ * and no term is added (a quarter of s put more cases over-predicted than it covered). */
+#define CAL_DECK_DEBIAS_ITER 8
+#define CAL_DECK_DEBIAS_MAX_REL 0.25f
 
 /* Refine a PLANE_CIRCLE result (io: from cal_plane_circle_solve with the deck's tilt limit,
  * carrier frame, W = [[W2, 0], [0, 1]], h = (h2, hz prior)) with the attitude of every
@@ -159,6 +170,9 @@ struct cal_plane_deck_problem {
     float prior[CAL_DECK_PARAMS];
     float prior_w[CAL_DECK_PARAMS];   /* 1/σ of the prior; 0: none */
     float rot_w;             /* 1/σ of the prior W12 = W21 (no rotation about the vertical) */
+    float sin2_dip;          /* the start's sin² dip: the magnitude rows' noise share */
+    float noise_var;         /* σ² (µT²) of the field noise, from the plain solution */
+    int debias;              /* 1: steps remove the noise's share (DEBIAS run) */
 };
 
 enum cal_deck_phase {
@@ -167,6 +181,7 @@ enum cal_deck_phase {
     CAL_DECK_PHASE_FIRST_RUN,       /* Gauss–Newton with the weak priors */
     CAL_DECK_PHASE_HOLD,            /* data-only errors: which terms to hold */
     CAL_DECK_PHASE_SECOND_RUN,      /* Gauss–Newton with the held terms */
+    CAL_DECK_PHASE_DEBIAS,          /* Gauss–Newton without the noise's share (above) */
     CAL_DECK_PHASE_FINISH,          /* dip check, retained points, parameters */
     CAL_DECK_PHASE_PREDICT_BEGIN,   /* covariance for the prediction */
     CAL_DECK_PHASE_PREDICT,         /* test attitudes of the heading figure */
@@ -199,8 +214,9 @@ struct cal_plane_deck_work {
     vec3f_t h;
     float horiz, vert, horiz_fit, vert_fit, tilt_eval;
     float ss, sigma_deg;
-    /* The figure's systematic part: θ with the noise bias removed, and the
-     * largest heading shift between it and θ over the test attitudes (deg). */
+    /* The other solution of the bias correction (the plain one when θ is corrected, the
+     * rejected correction when not), and the largest heading shift between it and θ over
+     * the test attitudes (deg). */
     float shift_max_deg;
     float t_ref[CAL_DECK_PARAMS];
     /* The triangle being built; once inverted, the covariance (packed upper triangle) and
@@ -227,5 +243,13 @@ int cal_plane_deck_predict_begin(struct cal_plane_deck_work *w);
 /* Up to `attitudes` test attitudes; returns 1 while more are left. */
 int cal_plane_deck_predict(struct cal_plane_deck_work *w, int attitudes);
 enum cal_reason cal_plane_deck_end(struct cal_plane_deck_work *w);
+
+/* The guard of the noise-bias correction (above): 1 when the corrected W, h (carrier frame,
+ * µT) may replace the plain least-squares ones: the correction run converged, it is small
+ * (|ΔW| ≤ CAL_DECK_DEBIAS_MAX_REL·|W| Frobenius, |Δh| ≤ CAL_DECK_DEBIAS_MAX_REL·field_ut),
+ * the corrected W's symmetric part is positive definite and its parameters are valid
+ * (onsite_params_valid). O(1). */
+int cal_plane_deck_debias_ok(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr,
+                             float field_ut, int converged);
 
 #endif /* CALIB_CAL_PLANE_DECK_H */
