@@ -26,8 +26,6 @@
 
 /* θ: W11, W12, W21, W22, W13, W23, W31, W32, W33, h/s (3). */
 enum { T_W11, T_W12, T_W21, T_W22, T_W13, T_W23, T_W31, T_W32, T_W33, T_HX, T_HY, T_HZ };
-/* The row of W a θ index T_W11..T_W33 belongs to. */
-#define W_ROW(k) ((k) == T_W11 || (k) == T_W12 || (k) == T_W13 ? 0 : ((k) >= T_W31 ? 2 : 1))
 /* Weak prior (1 σ, rad) on the rotation about the vertical, (W12 − W21)/2. */
 #define PRIOR_SIGMA_ROT 0.05f
 
@@ -396,31 +394,29 @@ enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct
  * (cal_plane_deck.h): per sample σ²·|W₃|² in the dip rows and σ²·Σᵢ Dᵢ·|Wᵢ|² in the
  * magnitude rows, D = E[b̂b̂ᵀ] = (cos²dip/2, cos²dip/2, sin²dip) over the turn (level frame
  * ≈ carrier within the deck's tilts). Row i of W gets (n·wm²·Dᵢ + [i = 3]·n·wd²)·σ²·Wᵢ, h
- * nothing; σ² is the plain solution's (noise_var). v NULL: returns σ² at θ from the
- * magnitude rows' RMS rm there, rm²/Σᵢ Dᵢ|Wᵢ|² (the corrected field's noise along b̂). The
+ * nothing; σ² is the plain solution's (noise_var); returns 0. v NULL: returns σ² at θ from
+ * the magnitude rows' RMS rm there, rm²/Σᵢ Dᵢ|Wᵢ|² (the corrected field's noise along b̂). The
  * noise and the weights stay fixed while the correction iterates: re-estimated from the
  * growing misfit, they would run away with it. */
 static float noise_share(const struct cal_plane_deck_problem *p, const float *t, float rm, float *v)
 {
-    const float dd[3] = {0.5f * (1.0f - p->sin2_dip), 0.5f * (1.0f - p->sin2_dip), p->sin2_dip};
+    const float s2 = p->sin2_dip;
     float tr_d = 0.0f;
     for (int k = T_W11; k <= T_W33; k++) {
-        tr_d += dd[W_ROW(k)] * t[k] * t[k];
+        const float d = (k >= T_W31) ? s2 : 0.5f * (1.0f - s2);
+        tr_d += d * t[k] * t[k];
     }
     if (v == NULL) {
         return rm * rm / tr_d;
     }
-    const float var = p->noise_var;
-    const float km = (float)p->mag->count * p->wm * p->wm * var;
-    const float kd = (float)p->dip->h.count * p->wd * p->wd * var;
+    /* Non-finite (no noise known, or none at all): the step is refused, the plain stays. */
+    const float km = (float)p->mag->count * p->wm * p->wm * p->noise_var;
+    const float kd = (float)p->dip->h.count * p->wd * p->wd * p->noise_var;
     memset(v, 0, sizeof(float) * NP);
-    if (!(isfinite(km) && isfinite(kd))) {
-        return 0.0f;   /* no noise known: no share */
-    }
     for (int k = T_W11; k <= T_W33; k++) {
-        v[k] = (km * dd[W_ROW(k)] + ((W_ROW(k) == 2) ? kd : 0.0f)) * t[k];
+        v[k] = ((k >= T_W31) ? km * s2 + kd : km * 0.5f * (1.0f - s2)) * t[k];
     }
-    return var;
+    return 0.0f;
 }
 
 /* One Gauss–Newton iteration with the current priors (the loop body of the one-go run),
@@ -531,13 +527,9 @@ static void debias_begin(struct cal_plane_deck_work *w)
     block_rms(p, w->t, &rm, &rd);
     p->wm = 1.0f / fmaxf(rm, SIGMA_FLOOR_UT);
     p->wd = 1.0f / fmaxf(rd, SIGMA_FLOOR_UT);
-    mat3f_t wt;
-    vec3f_t h;
-    unpack(p, w->t, &wt, &h);
-    struct onsite_params b;
-    onsite_params_from_hard_soft(&b, &wt, h);
-    float vert = NAN, vert_var = NAN;
-    (void)cal_plane_vertical_stats(p->dip, &b, &vert, &vert_var);
+    /* The fit's vertical ≈ W33·(Σ gᵀm/n − ḡᵀh) (the couplings average out over a turn). */
+    const vec3f_t h = vec3f(p->s * w->t[T_HX], p->s * w->t[T_HY], p->s * w->t[T_HZ]);
+    const float vert = w->t[T_W33] * (w->turn.mean_vert_ut - vec3f_dot(w->turn.mean_down_carrier, h));
     p->sin2_dip = fminf(vert * vert / (p->field_ut * p->field_ut), 1.0f);
     p->noise_var = noise_share(p, w->t, rm, NULL);
     p->debias = 1;
