@@ -425,11 +425,15 @@ static float noise_share(const struct cal_plane_deck_problem *p, const float *t,
  * non-finite step. */
 static void gauss_newton_first_half(struct cal_plane_deck_problem *p, const float *t, float *tri)
 {
-    if (!p->debias) {   /* DEBIAS keeps the plain solution's weights and noise */
+    if (p->debias != 1) {   /* DEBIAS keeps the plain solution's weights and noise */
         float rm, rd;
         block_rms(p, t, &rm, &rd);
         p->wm = 1.0f / fmaxf(rm, SIGMA_FLOOR_UT);
         p->wd = 1.0f / fmaxf(rd, SIGMA_FLOOR_UT);
+        if (p->debias) {   /* its first iteration: at the plain solution itself */
+            p->noise_var = noise_share(p, t, rm, NULL);
+            p->debias = 1;
+        }
     }
     build_mag(p, t, tri);
 }
@@ -521,18 +525,12 @@ static void debias_begin(struct cal_plane_deck_work *w)
 {
     struct cal_plane_deck_problem *p = &w->p;
     memcpy(w->t_ref, w->t, sizeof w->t_ref);
-    /* The weights and the noise at the plain solution itself (the last iteration's were
-     * taken one step before), the dip from its mean vertical. */
-    float rm, rd;
-    block_rms(p, w->t, &rm, &rd);
-    p->wm = 1.0f / fmaxf(rm, SIGMA_FLOOR_UT);
-    p->wd = 1.0f / fmaxf(rd, SIGMA_FLOOR_UT);
     /* The fit's vertical ≈ W33·(Σ gᵀm/n − ḡᵀh) (the couplings average out over a turn). */
     const vec3f_t h = vec3f(p->s * w->t[T_HX], p->s * w->t[T_HY], p->s * w->t[T_HZ]);
     const float vert = w->t[T_W33] * (w->turn.mean_vert_ut - vec3f_dot(w->turn.mean_down_carrier, h));
     p->sin2_dip = fminf(vert * vert / (p->field_ut * p->field_ut), 1.0f);
-    p->noise_var = noise_share(p, w->t, rm, NULL);
-    p->debias = 1;
+    p->debias = 2;   /* the weights and σ² at the plain solution, by the first iteration
+                      * (the last plain iteration's were taken one step before it) */
     w->phase = CAL_DECK_PHASE_DEBIAS;
 }
 

@@ -172,7 +172,8 @@ struct cal_plane_deck_problem {
     float rot_w;             /* 1/σ of the prior W12 = W21 (no rotation about the vertical) */
     float sin2_dip;          /* the start's sin² dip: the magnitude rows' noise share */
     float noise_var;         /* σ² (µT²) of the field noise, from the plain solution */
-    int debias;              /* 1: steps remove the noise's share (DEBIAS run) */
+    int debias;              /* DEBIAS run: steps remove the noise's share (2: σ² and the
+                              * weights still to be taken, 1: fixed) */
 };
 
 enum cal_deck_phase {
