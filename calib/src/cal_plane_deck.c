@@ -15,7 +15,7 @@
 #define N_MAG ELLIPSOID_TERMS
 #define N_DIP CAL_ROTATION_ACC_TERMS
 #define NCOL (NP + 1)
-#define GN_ITER 8
+#define GN_ITER 8   /* per run, the DEBIAS run's too */
 #define FD_STEP 1e-3f
 /* Weak prior (1 σ) on the vertical couplings and W33, and on hz (units of the scale). */
 #define PRIOR_SIGMA_W 0.1f
@@ -601,7 +601,7 @@ __attribute__((noinline)) int cal_plane_deck_iterate(struct cal_plane_deck_work 
             return 0;
         }
         w->it++;
-        if (more > 0 && w->it < (debias ? CAL_DECK_DEBIAS_ITER : GN_ITER)) {
+        if (more > 0 && w->it < GN_ITER) {
             return 1;
         }
         w->it = 0;

@@ -113,7 +113,7 @@ struct cal_deck_info {
  * R·δ = −Qᵀr + R⁻ᵀ·v on the same triangle (one more triangular solve), with the weights,
  * σ² and the dip fixed at the plain solution; its first step is the first-order correction
  * θ + C·v. Held terms stay held. Guard (cal_plane_deck_debias_ok): the run converged within
- * CAL_DECK_DEBIAS_ITER iterations, the correction is small, the corrected W's symmetric part
+ * its 8 iterations (a plain run's limit), the correction is small, the corrected W's symmetric part
  * is positive definite and the parameters are valid; otherwise the plain solution stays
  * (info->debiased = 0).
  * The figure's systematic part: s, the largest heading difference between the plain and
@@ -121,7 +121,6 @@ struct cal_deck_info {
  * systematic shift, in quadrature with the max figure: the 1-σ figure becomes
  * √(σ² + (s / CAL_PLANE_DECK_MAX_FACTOR)²). Applied, nothing is left of it to first order,
  * and no term is added (a quarter of s put more cases over-predicted than it covered). */
-#define CAL_DECK_DEBIAS_ITER 8
 #define CAL_DECK_DEBIAS_MAX_REL 0.25f
 
 /* Refine a PLANE_CIRCLE result (io: from cal_plane_circle_solve with the deck's tilt limit,
