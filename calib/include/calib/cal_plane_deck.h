@@ -113,9 +113,10 @@ struct cal_deck_info {
  * R·δ = −Qᵀr + R⁻ᵀ·v on the same triangle (one more triangular solve), with the weights,
  * σ² and the dip fixed at the plain solution; its first step is the first-order correction
  * θ + C·v. Held terms stay held. Guard (cal_plane_deck_debias_ok): the run converged within
- * its 8 iterations (a plain run's limit), the correction is small, the corrected W's symmetric part
- * is positive definite and the parameters are valid; otherwise the plain solution stays
- * (info->debiased = 0).
+ * a plain run's 8 iterations (which a correction the data barely determine does not: its
+ * steps contract by the noise's curvature against the data's), the correction is small,
+ * the corrected W's symmetric part is positive definite and the parameters are valid;
+ * otherwise the plain solution stays (info->debiased = 0).
  * The figure's systematic part: s, the largest heading difference between the plain and
  * the corrected solution over the test attitudes. Not applied, the whole bias s is a
  * systematic shift, in quadrature with the max figure: the 1-σ figure becomes
@@ -136,7 +137,7 @@ struct cal_deck_info {
  * POOR_COVERAGE (gap above max_gap_deg), NUMERICAL, TOO_FEW_POINTS. On failure io keeps
  * its parameters and io->quality.reason is set. A turn with tilt_rms_deg below
  * CAL_DECK_MIN_TILT_RMS_DEG returns CAL_OK with io unchanged and info->used = 0.
- * Stack: the work (788 B on ARM) and one stage's frames; O(iterations · 12²·29). */
+ * Stack: the work (800 B on ARM) and one stage's frames; O(iterations · 12²·29). */
 enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const struct cal_rotation_acc *dip,
                                       const struct cal_plane_turn *turn, int hz_prior_known,
                                       float tilt_rms_deg, float tilt_max_deg, float max_residual_pct,
@@ -169,7 +170,7 @@ struct cal_plane_deck_problem {
     float prior[CAL_DECK_PARAMS];
     float prior_w[CAL_DECK_PARAMS];   /* 1/σ of the prior; 0: none */
     float rot_w;             /* 1/σ of the prior W12 = W21 (no rotation about the vertical) */
-    float sin2_dip;          /* the start's sin² dip: the magnitude rows' noise share */
+    float sin2_dip;          /* sin² dip of the plain solution: the magnitude rows' noise */
     float noise_var;         /* σ² (µT²) of the field noise, from the plain solution */
     int debias;              /* DEBIAS run: steps remove the noise's share (2: σ² and the
                               * weights still to be taken, 1: fixed) */
