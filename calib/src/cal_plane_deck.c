@@ -16,6 +16,7 @@
 #define N_DIP CAL_ROTATION_ACC_TERMS
 #define NCOL (NP + 1)
 #define GN_ITER 8   /* per run, the DEBIAS run's too */
+#define DEBIAS_CONTRACTION 1e-3f   /* converged: the step is this share of the first */
 #define FD_STEP 1e-3f
 /* Weak prior (1 σ) on the vertical couplings and W33, and on hz (units of the scale). */
 #define PRIOR_SIGMA_W 0.1f
@@ -470,7 +471,13 @@ static int gauss_newton_second_half(struct cal_plane_deck_problem *p, float *t, 
     for (int k = 0; k < NP; k++) {
         t[k] += delta[k];
     }
-    return (big < 1e-5f) ? 0 : 1;   /* 1e-5 of the scale: far below the noise */
+    if (p->debias && !(p->debias_step0 > 0.0f)) {
+        p->debias_step0 = big;
+    }
+    /* 1e-5 of the scale: far below the noise. DEBIAS also when its step fell to 1e-3 of its
+     * first: float32 rounding keeps a converged run's steps near 1e-5 (cal_plane_deck.h). */
+    const int converged = big < 1e-5f || (p->debias && big < DEBIAS_CONTRACTION * p->debias_step0);
+    return converged ? 0 : 1;
 }
 
 /* What the data alone determine; hold the rest at the prior. Returns 1 when a second run
@@ -531,6 +538,7 @@ static void debias_begin(struct cal_plane_deck_work *w)
     p->sin2_dip = fminf(vert * vert / (p->field_ut * p->field_ut), 1.0f);
     p->debias = 2;   /* the weights and σ² at the plain solution, by the first iteration
                       * (the last plain iteration's were taken one step before it) */
+    p->debias_step0 = 0.0f;
     w->phase = CAL_DECK_PHASE_DEBIAS;
 }
 
@@ -556,8 +564,18 @@ int cal_plane_deck_debias_ok(const mat3f_t *w_plain, vec3f_t h_plain, const mat3
            ellipsoid_w_eig_range(&sym, &emin, &emax) == 0 && onsite_params_valid(&params);
 }
 
+/* The plain solution back in θ; t_ref keeps the rejected one (the figure's shift). */
+static void debias_refuse(struct cal_plane_deck_work *w)
+{
+    for (int k = 0; k < NP; k++) {
+        const float c = w->t[k];
+        w->t[k] = w->t_ref[k];
+        w->t_ref[k] = c;
+    }
+}
+
 /* The end of the DEBIAS run: the corrected θ stays when the guard accepts it; else the
- * plain solution comes back and t_ref keeps the rejected one (the figure's shift). */
+ * plain solution comes back (debias_refuse). */
 static void debias_guard(struct cal_plane_deck_work *w, int converged)
 {
     struct cal_plane_deck_problem *p = &w->p;
@@ -570,10 +588,25 @@ static void debias_guard(struct cal_plane_deck_work *w, int converged)
         w->info->debiased = 1;
         return;
     }
-    for (int k = 0; k < NP; k++) {
-        const float c = w->t[k];
-        w->t[k] = w->t_ref[k];
-        w->t_ref[k] = c;
+    debias_refuse(w);
+}
+
+/* The dip and residual limits FINISH applies, on θ: a corrected solution that fails them
+ * gives the plain one back instead of failing the calibration. */
+static void debias_check(struct cal_plane_deck_work *w)
+{
+    struct cal_plane_deck_problem *p = &w->p;
+    mat3f_t wt;
+    vec3f_t h;
+    unpack(p, w->t, &wt, &h);
+    float rm, rd;
+    block_rms(p, w->t, &rm, &rd);
+    struct points_judgement pj;
+    judge_turn(p, &wt, h, w->horiz0, rm, rd, &pj);
+    const float residual_pct = 100.0f * pj.residual_rms_ut / pj.horiz_ut;
+    if (!(rd / p->field_ut <= CAL_DECK_MAX_DIP_RMS && residual_pct <= w->max_residual_pct)) {
+        w->info->debiased = 0;
+        debias_refuse(w);
     }
 }
 
@@ -607,8 +640,9 @@ __attribute__((noinline)) int cal_plane_deck_iterate(struct cal_plane_deck_work 
         w->it = 0;
         if (debias) {
             debias_guard(w, more == 0);
-            w->phase = CAL_DECK_PHASE_FINISH;
-            return 0;
+            /* A kept correction is checked in a step of its own (FINISH's cost). */
+            w->phase = w->info->debiased ? CAL_DECK_PHASE_DEBIAS_CHECK : CAL_DECK_PHASE_FINISH;
+            return w->phase == CAL_DECK_PHASE_DEBIAS_CHECK;
         }
         if (w->phase == CAL_DECK_PHASE_FIRST_RUN) {
             w->phase = CAL_DECK_PHASE_HOLD;
@@ -617,6 +651,10 @@ __attribute__((noinline)) int cal_plane_deck_iterate(struct cal_plane_deck_work 
         }
         return 1;
     }
+    case CAL_DECK_PHASE_DEBIAS_CHECK:
+        debias_check(w);
+        w->phase = CAL_DECK_PHASE_FINISH;
+        return 0;
     case CAL_DECK_PHASE_HOLD:
         if (!w->half) {
             build_mag(&w->p, w->t, w->tri);

@@ -118,7 +118,8 @@ static void deck_turn(const struct synth_distortion *d, double roll_deg, double 
 }
 
 /* The session's sequence: 2-D start (deck limits), then the deck fit. */
-static enum cal_reason solve_turn(const struct turn *t, struct cal_result *res, struct cal_deck_info *info)
+static enum cal_reason solve_turn_limit(const struct turn *t, float max_residual_pct, struct cal_result *res,
+                                       struct cal_deck_info *info)
 {
     struct cal_plane_options opt;
     cal_plane_options_default(&opt);
@@ -132,11 +133,16 @@ static enum cal_reason solve_turn(const struct turn *t, struct cal_result *res, 
         return r;
     }
     r = cal_plane_deck_refine(&t->mag, &t->dip, &turn, 0,
-                              sqrtf(t->tilt_sq / (float)t->n), t->tilt_max, 2.0f, 45.0f, res, info);
+                              sqrtf(t->tilt_sq / (float)t->n), t->tilt_max, max_residual_pct, 45.0f, res, info);
     printf("deck fit: %s, residual %.3f %%, dip rms %.4f, hz %.3f, couplings %d, rotation %d\n",
            cal_reason_name(r), (double)res->quality.residual_pct, (double)info->dip_rms,
            (double)res->hard_iron_ut.z, info->couplings_fitted, info->rotation_fitted);
     return r;
+}
+
+static enum cal_reason solve_turn(const struct turn *t, struct cal_result *res, struct cal_deck_info *info)
+{
+    return solve_turn_limit(t, 2.0f, res, info);
 }
 
 /* Largest heading error of the correction over 12 headings at level and at ±10° of roll
@@ -333,6 +339,40 @@ static void noise_bias_removed_at_high_dip(void **state)
     assert_true(0.5 * rep_sum - 0.08 <= err_sum && err_sum <= 1.5 * rep_sum + 0.08);
 }
 
+/* A correction the guard keeps but FINISH's residual limit would refuse gives the plain
+ * solution back, not a failed calibration: a ±7° / ±4° turn at 70° of dip and 200 nT
+ * (seed 21) has a plain residual of 2.7 % and a corrected one of 3.9 %; under a 3.5 %
+ * limit it calibrates, uncorrected, and its figure carries the bias (the plain fit's
+ * error is ~6°, the figure must not claim the corrected one's). Under a 5 % limit the
+ * correction stays. */
+static void refused_correction_keeps_the_plain_solution(void **state)
+{
+    (void)state;
+    struct synth_distortion d;
+    deck_dip_deg = 70.0;
+    deck_noise_ut = 0.2;
+    deck_distortion(&d, 0.0);
+    deck_turn(&d, 7.0, 4.0, 0.0, 21, &turn_buf);
+    struct cal_result res;
+    struct cal_deck_info info;
+    assert_int_equal(solve_turn_limit(&turn_buf, 3.5f, &res, &info), CAL_OK);
+    assert_int_equal(info.debiased, 0);
+    assert_true(res.quality.residual_pct <= 3.5f);
+    const double err = max_error_deg(&d, &res.params, 7.0);
+    const float reported = cal_plane_predict_max_deg(info.heading_sigma_deg, &res.params.a, 0.0f,
+                                                     info.rotation_fitted, 1);
+    printf("refused correction: residual %.2f %%, max error %.3f, shift %.3f, reported %.3f\n",
+           (double)res.quality.residual_pct, err, (double)info.shift_deg, (double)reported);
+    assert_true(info.shift_deg > 0.5f);   /* the rejected correction's size is in the figure */
+    assert_true(reported >= 0.5 * err);
+    struct cal_result res5;
+    struct cal_deck_info info5;
+    assert_int_equal(solve_turn_limit(&turn_buf, 5.0f, &res5, &info5), CAL_OK);
+    assert_int_equal(info5.debiased, 1);
+    deck_dip_deg = 45.6;
+    deck_noise_ut = 0.03;
+}
+
 /* The correction's guard, on constructed solutions: a small correction that keeps W
  * positive definite passes; one that did not converge, a large one (W or h), one whose W
  * turns an axis over, and one with invalid parameters are refused. */
@@ -387,6 +427,7 @@ int main(void)
         cmocka_unit_test(predicted_figure_parts),
         cmocka_unit_test(noise_bias_removed_at_high_dip),
         cmocka_unit_test(debias_guard_refuses_bad_corrections),
+        cmocka_unit_test(refused_correction_keeps_the_plain_solution),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

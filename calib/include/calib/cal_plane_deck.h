@@ -113,10 +113,13 @@ struct cal_deck_info {
  * R·δ = −Qᵀr + R⁻ᵀ·v on the same triangle (one more triangular solve), with the weights,
  * σ² and the dip fixed at the plain solution; its first step is the first-order correction
  * θ + C·v. Held terms stay held. Guard (cal_plane_deck_debias_ok): the run converged within
- * a plain run's 8 iterations (which a correction the data barely determine does not: its
- * steps contract by the noise's curvature against the data's), the correction is small,
- * the corrected W's symmetric part is positive definite and the parameters are valid;
- * otherwise the plain solution stays (info->debiased = 0).
+ * a plain run's 8 iterations — its step fell to 1e-3 of its first step, or below 1e-5
+ * (float32 rounding keeps the steps of a well-determined run wandering at 1e-5..6e-5, so
+ * an absolute test alone refused good corrections by chance); a correction the data
+ * barely determine contracts too slowly for that — the correction is small, the corrected
+ * W's symmetric part is positive definite and the parameters are valid; then the
+ * corrected solution must also pass FINISH's dip and residual limits. Otherwise the plain
+ * solution stays (info->debiased = 0).
  * The figure's systematic part: s, the largest heading difference between the plain and
  * the corrected solution over the test attitudes. Not applied, the whole bias s is a
  * systematic shift, in quadrature with the max figure: the 1-σ figure becomes
@@ -174,6 +177,8 @@ struct cal_plane_deck_problem {
     float noise_var;         /* σ² (µT²) of the field noise, from the plain solution */
     int debias;              /* DEBIAS run: steps remove the noise's share (2: σ² and the
                               * weights still to be taken, 1: fixed) */
+    float debias_step0;      /* the DEBIAS run's first step (largest |δ|): its convergence
+                              * is judged against it */
 };
 
 enum cal_deck_phase {
@@ -183,6 +188,7 @@ enum cal_deck_phase {
     CAL_DECK_PHASE_HOLD,            /* data-only errors: which terms to hold */
     CAL_DECK_PHASE_SECOND_RUN,      /* Gauss–Newton with the held terms */
     CAL_DECK_PHASE_DEBIAS,          /* Gauss–Newton without the noise's share (above) */
+    CAL_DECK_PHASE_DEBIAS_CHECK,    /* the corrected solution against FINISH's limits */
     CAL_DECK_PHASE_FINISH,          /* dip check, retained points, parameters */
     CAL_DECK_PHASE_PREDICT_BEGIN,   /* covariance for the prediction */
     CAL_DECK_PHASE_PREDICT,         /* test attitudes of the heading figure */
