@@ -339,6 +339,37 @@ static void noise_bias_removed_at_high_dip(void **state)
     assert_true(0.5 * rep_sum - 0.08 <= err_sum && err_sum <= 1.5 * rep_sum + 0.08);
 }
 
+/* A well-determined correction is kept whatever float32 rounding does to its last steps:
+ * at 65° of dip and 250 nT the DEBIAS steps contract ~0.07 per iteration and then wander
+ * at 1e-5..6e-5; judged against an absolute 1e-5, 9 of 19 such turns kept their plain
+ * 2.0-2.5° error. Every turn that calibrates must keep its correction and come within
+ * 0.7° of the truth within ±10° (0.21-0.59° measured). */
+static void debias_converges_under_rounding(void **state)
+{
+    (void)state;
+    struct synth_distortion d;
+    deck_dip_deg = 65.0;
+    deck_noise_ut = 0.25;
+    deck_distortion(&d, 0.0);
+    int calibrated = 0;
+    for (unsigned long long seed = 1; seed <= 12; seed++) {
+        deck_turn(&d, 10.0, 6.0, 0.0, seed, &turn_buf);
+        struct cal_result res;
+        struct cal_deck_info info;
+        if (solve_turn(&turn_buf, &res, &info) != CAL_OK) {
+            continue;   /* a coverage refusal at this noise is not this test's subject */
+        }
+        calibrated++;
+        const double err = max_error_deg(&d, &res.params, 10.0);
+        printf("dip 65, 250 nT, seed %llu: debiased %d, max error %.3f\n", seed, info.debiased, err);
+        assert_int_equal(info.debiased, 1);
+        assert_true(err <= 0.7);
+    }
+    assert_true(calibrated >= 8);
+    deck_dip_deg = 45.6;
+    deck_noise_ut = 0.03;
+}
+
 /* A correction the guard keeps but FINISH's residual limit would refuse gives the plain
  * solution back, not a failed calibration: a ±7° / ±4° turn at 70° of dip and 200 nT
  * (seed 21) has a plain residual of 2.7 % and a corrected one of 3.9 %; under a 3.5 %
@@ -428,6 +459,7 @@ int main(void)
         cmocka_unit_test(noise_bias_removed_at_high_dip),
         cmocka_unit_test(debias_guard_refuses_bad_corrections),
         cmocka_unit_test(refused_correction_keeps_the_plain_solution),
+        cmocka_unit_test(debias_converges_under_rounding),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
