@@ -9,9 +9,7 @@
 void ellipse_acc_init(struct ellipse_acc *acc, float field_scale_ut)
 {
     memset(acc, 0, sizeof(*acc));
-    acc->scale_ut = (field_scale_ut > 1.0f && field_scale_ut < ELLIPSOID_MAX_SAMPLE_UT)
-                        ? field_scale_ut
-                        : ELLIPSOID_DEFAULT_SCALE_UT;
+    acc->scale_ut = ellipsoid_scale_ut(field_scale_ut);
 }
 
 enum cal_reason ellipse_acc_add(struct ellipse_acc *acc, float x_ut, float y_ut)

@@ -35,23 +35,17 @@ static const float *cmean_of(const struct cal_rotation_acc_head *h)
                             : ((const struct cal_rotation_acc *)(const void *)h)->mean;
 }
 
-static void head_init(struct cal_rotation_acc_head *h, float field_scale_ut)
-{
-    h->scale_ut = (field_scale_ut > 1.0f && field_scale_ut < ELLIPSOID_MAX_SAMPLE_UT) ? field_scale_ut
-                                                                                     : ELLIPSOID_DEFAULT_SCALE_UT;
-}
-
 void cal_rotation_acc_init(struct cal_rotation_acc *acc, float field_scale_ut)
 {
     memset(acc, 0, sizeof *acc);
-    head_init(&acc->h, field_scale_ut);
+    acc->h.scale_ut = ellipsoid_scale_ut(field_scale_ut);
     acc->h.terms = CAL_ROTATION_ACC_TERMS;
 }
 
 void cal_rotation_acc_static_init(struct cal_rotation_acc_static *acc, float field_scale_ut)
 {
     memset(acc, 0, sizeof *acc);
-    head_init(&acc->h, field_scale_ut);
+    acc->h.scale_ut = ellipsoid_scale_ut(field_scale_ut);
     acc->h.terms = CAL_ROTATION_ACC_TERMS_STATIC;
     acc->h.static_points = 1;
 }
@@ -71,8 +65,7 @@ enum cal_reason cal_rotation_acc_static_add(struct cal_rotation_acc_static *acc,
 static enum cal_reason add(struct cal_rotation_acc_head *acc, vec3f_t mag_ut, vec3f_t acc_g)
 {
     float na = vec3f_is_finite(acc_g) ? vec3f_norm(acc_g) : 0.0f;
-    if (!vec3f_is_finite(mag_ut) || !(vec3f_norm(mag_ut) < ELLIPSOID_MAX_SAMPLE_UT) || !(na > 0.0f) ||
-        !isfinite(na)) {
+    if (!ellipsoid_sample_ok(mag_ut) || !(na > 0.0f) || !isfinite(na)) {
         return CAL_FAIL_INVALID_INPUT;
     }
     if (!(fabsf(na - 1.0f) <= CAL_ROTATION_ACC_GATE_G)) {

@@ -9,15 +9,12 @@
 void ellipsoid_acc_init(struct ellipsoid_acc *acc, float field_scale_ut)
 {
     memset(acc, 0, sizeof(*acc));
-    acc->scale_ut = (field_scale_ut > 1.0f && field_scale_ut < ELLIPSOID_MAX_SAMPLE_UT)
-                        ? field_scale_ut
-                        : ELLIPSOID_DEFAULT_SCALE_UT;
+    acc->scale_ut = ellipsoid_scale_ut(field_scale_ut);
 }
 
 enum cal_reason ellipsoid_acc_set_centre(struct ellipsoid_acc *acc, vec3f_t centre_ut)
 {
-    if (acc->count != 0 || !vec3f_is_finite(centre_ut) ||
-        !(vec3f_norm(centre_ut) < ELLIPSOID_MAX_SAMPLE_UT)) {
+    if (acc->count != 0 || !ellipsoid_sample_ok(centre_ut)) {
         return CAL_FAIL_INVALID_INPUT;
     }
     acc->centre_ut = centre_ut;
@@ -27,7 +24,7 @@ enum cal_reason ellipsoid_acc_set_centre(struct ellipsoid_acc *acc, vec3f_t cent
 
 enum cal_reason ellipsoid_acc_add(struct ellipsoid_acc *acc, vec3f_t m_ut)
 {
-    if (!vec3f_is_finite(m_ut) || !(vec3f_norm(m_ut) < ELLIPSOID_MAX_SAMPLE_UT)) {
+    if (!ellipsoid_sample_ok(m_ut)) {
         return CAL_FAIL_INVALID_INPUT;
     }
     if (!acc->centre_set) {

@@ -9,10 +9,9 @@ void cal_space_points_init(struct cal_space_points *p)
 
 int cal_space_points_append(struct cal_space_points *p, vec3f_t mag_sensor_ut, vec3f_t acc_sensor_g)
 {
-    /* The ellipsoid accumulator's own test (ellipsoid_acc_add): a point it would refuse is
-     * refused here, as when points were folded at once. */
-    if (p->n >= CAL_SPACE_POINTS_MAX || !vec3f_is_finite(mag_sensor_ut) ||
-        !(vec3f_norm(mag_sensor_ut) < ELLIPSOID_MAX_SAMPLE_UT) || !vec3f_is_finite(acc_sensor_g)) {
+    /* The ellipsoid accumulator's own test: a point it would refuse is refused here, as
+     * when points were folded at once. */
+    if (p->n >= CAL_SPACE_POINTS_MAX || !ellipsoid_sample_ok(mag_sensor_ut) || !vec3f_is_finite(acc_sensor_g)) {
         return -1;
     }
     p->mag_sensor_ut[p->n] = mag_sensor_ut;

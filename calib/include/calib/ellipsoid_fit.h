@@ -35,6 +35,21 @@
 #define ELLIPSOID_DEFAULT_SCALE_UT 45.0f
 /* A sample beyond this magnitude is a sensor fault, not a field (saturated/garbage). */
 #define ELLIPSOID_MAX_SAMPLE_UT 2000.0f
+
+/* 1 when m_ut can be a field sample: finite and below ELLIPSOID_MAX_SAMPLE_UT. The test
+ * of every moment accumulator of the field (and of what is kept to be folded later). */
+static inline int ellipsoid_sample_ok(vec3f_t m_ut)
+{
+    return vec3f_is_finite(m_ut) && vec3f_norm(m_ut) < ELLIPSOID_MAX_SAMPLE_UT;
+}
+
+/* The accumulators' field scale: field_scale_ut when it is a plausible one (1 µT to
+ * ELLIPSOID_MAX_SAMPLE_UT), else ELLIPSOID_DEFAULT_SCALE_UT. */
+static inline float ellipsoid_scale_ut(float field_scale_ut)
+{
+    return (field_scale_ut > 1.0f && field_scale_ut < ELLIPSOID_MAX_SAMPLE_UT) ? field_scale_ut
+                                                                              : ELLIPSOID_DEFAULT_SCALE_UT;
+}
 /* Spread test: smallest/largest eigenvalue of the sample scatter below this = COPLANAR.
  * A full-sphere set gives ~1; a level turn gives ~(noise/field)^2; 0.02 is a ~14 % thick
  * slab, where the out-of-plane terms of the fit are already poorly determined. */
