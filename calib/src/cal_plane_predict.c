@@ -29,7 +29,7 @@ float cal_plane_assumed_deg(const mat3f_t *w, int rotation_fitted)
 float cal_plane_predict_max_deg(float sigma_deg, const mat3f_t *w, float max_gap_deg, int rotation_fitted,
                                 int deck)
 {
-    float rot = rotation_fitted ? 0.0f : cal_plane_rotation_term_deg(w);
+    float rot = cal_plane_assumed_deg(w, rotation_fitted);
     if (!isfinite(sigma_deg) || !isfinite(rot)) {
         return NAN;
     }
