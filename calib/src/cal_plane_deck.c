@@ -391,33 +391,39 @@ enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct
 }
 
 
-/* v = ½∇N at θ (v not NULL), N the field noise's expected share of the weighted sum
- * (cal_plane_deck.h): per sample σ²·|W₃|² in the dip rows and σ²·Σᵢ Dᵢ·|Wᵢ|² in the
- * magnitude rows, D = E[b̂b̂ᵀ] = (cos²dip/2, cos²dip/2, sin²dip) over the turn (level frame
- * ≈ carrier within the deck's tilts). Row i of W gets (n·wm²·Dᵢ + [i = 3]·n·wd²)·σ²·Wᵢ, h
- * nothing; σ² is the plain solution's (noise_var); returns 0. v NULL: returns σ² at θ from
- * the magnitude rows' RMS rm there, rm²/Σᵢ Dᵢ|Wᵢ|² (the corrected field's noise along b̂). The
- * noise and the weights stay fixed while the correction iterates: re-estimated from the
- * growing misfit, they would run away with it. */
-static float noise_share(const struct cal_plane_deck_problem *p, const float *t, float rm, float *v)
+/* D = E[b̂b̂ᵀ] over the turn (level frame ≈ carrier within the deck's tilts) on the row of
+ * W that parameter k (a W term) is in: cos²dip/2 on the two horizontal rows, sin²dip on
+ * the vertical one. */
+static float noise_row_share(const struct cal_plane_deck_problem *p, int k)
 {
-    const float s2 = p->sin2_dip;
+    return (k >= T_W31) ? p->sin2_dip : 0.5f * (1.0f - p->sin2_dip);
+}
+
+/* σ² at θ from the magnitude rows' RMS rm there, rm²/Σᵢ Dᵢ|Wᵢ|²: the corrected field's
+ * noise along b̂ (N below). */
+static float noise_var_at(const struct cal_plane_deck_problem *p, const float *t, float rm)
+{
     float tr_d = 0.0f;
     for (int k = T_W11; k <= T_W33; k++) {
-        const float d = (k >= T_W31) ? s2 : 0.5f * (1.0f - s2);
-        tr_d += d * t[k] * t[k];
+        tr_d += noise_row_share(p, k) * t[k] * t[k];
     }
-    if (v == NULL) {
-        return rm * rm / tr_d;
-    }
-    /* Non-finite (no noise known, or none at all): the step is refused, the plain stays. */
+    return rm * rm / tr_d;
+}
+
+/* v = ½∇N at θ, N the field noise's expected share of the weighted sum (cal_plane_deck.h):
+ * per sample σ²·|W₃|² in the dip rows and σ²·Σᵢ Dᵢ·|Wᵢ|² in the magnitude rows. Row i of W
+ * gets (n·wm²·Dᵢ + [i = 3]·n·wd²)·σ²·Wᵢ, h nothing; σ² is the plain solution's
+ * (noise_var). The noise and the weights stay fixed while the correction iterates:
+ * re-estimated from the growing misfit, they would run away with it. Non-finite (no
+ * noise known, or none at all): the step is refused, the plain solution stays. */
+static void noise_gradient(const struct cal_plane_deck_problem *p, const float *t, float *v)
+{
     const float km = (float)p->mag->count * p->wm * p->wm * p->noise_var;
     const float kd = (float)p->dip->h.count * p->wd * p->wd * p->noise_var;
     memset(v, 0, sizeof(float) * NP);
     for (int k = T_W11; k <= T_W33; k++) {
-        v[k] = ((k >= T_W31) ? km * s2 + kd : km * 0.5f * (1.0f - s2)) * t[k];
+        v[k] = (km * noise_row_share(p, k) + ((k >= T_W31) ? kd : 0.0f)) * t[k];
     }
-    return 0.0f;
 }
 
 /* One Gauss–Newton iteration with the current priors (the loop body of the one-go run),
@@ -432,7 +438,7 @@ static void gauss_newton_first_half(struct cal_plane_deck_problem *p, const floa
         p->wm = 1.0f / fmaxf(rm, SIGMA_FLOOR_UT);
         p->wd = 1.0f / fmaxf(rd, SIGMA_FLOOR_UT);
         if (p->debias) {   /* its first iteration: at the plain solution itself */
-            p->noise_var = noise_share(p, t, rm, NULL);
+            p->noise_var = noise_var_at(p, t, rm);
             p->debias = 1;
         }
     }
@@ -445,7 +451,7 @@ static int gauss_newton_second_half(struct cal_plane_deck_problem *p, float *t, 
     /* DEBIAS: the noise's share out of the objective, Rᵀ·y = v (y 0 otherwise). */
     float y[NP] = {0};
     if (p->debias) {
-        (void)noise_share(p, t, 0.0f, y);
+        noise_gradient(p, t, y);
         for (int i = 0; i < NP; i++) {
             for (int k = 0; k < i; k++) {
                 y[i] -= tri[linalg_tri_index(NCOL, k, i)] * y[k];
@@ -591,25 +597,6 @@ static void debias_guard(struct cal_plane_deck_work *w, int converged)
     debias_refuse(w);
 }
 
-/* The dip and residual limits FINISH applies, on θ: a corrected solution that fails them
- * gives the plain one back instead of failing the calibration. */
-static void debias_check(struct cal_plane_deck_work *w)
-{
-    struct cal_plane_deck_problem *p = &w->p;
-    mat3f_t wt;
-    vec3f_t h;
-    unpack(p, w->t, &wt, &h);
-    float rm, rd;
-    block_rms(p, w->t, &rm, &rd);
-    struct points_judgement pj;
-    judge_turn(p, &wt, h, w->horiz0, rm, rd, &pj);
-    const float residual_pct = 100.0f * pj.residual_rms_ut / pj.horiz_ut;
-    if (!(rd / p->field_ut <= CAL_DECK_MAX_DIP_RMS && residual_pct <= w->max_residual_pct)) {
-        w->info->debiased = 0;
-        debias_refuse(w);
-    }
-}
-
 /* The iterating stages are noinline: with LTO their frames would otherwise join the solve
  * job's step frame, which is on the stack under every other mode's stages too. */
 __attribute__((noinline)) int cal_plane_deck_iterate(struct cal_plane_deck_work *w)
@@ -640,9 +627,8 @@ __attribute__((noinline)) int cal_plane_deck_iterate(struct cal_plane_deck_work 
         w->it = 0;
         if (debias) {
             debias_guard(w, more == 0);
-            /* A kept correction is checked in a step of its own (FINISH's cost). */
-            w->phase = w->info->debiased ? CAL_DECK_PHASE_DEBIAS_CHECK : CAL_DECK_PHASE_FINISH;
-            return w->phase == CAL_DECK_PHASE_DEBIAS_CHECK;
+            w->phase = CAL_DECK_PHASE_FINISH;
+            return 0;
         }
         if (w->phase == CAL_DECK_PHASE_FIRST_RUN) {
             w->phase = CAL_DECK_PHASE_HOLD;
@@ -651,10 +637,6 @@ __attribute__((noinline)) int cal_plane_deck_iterate(struct cal_plane_deck_work 
         }
         return 1;
     }
-    case CAL_DECK_PHASE_DEBIAS_CHECK:
-        debias_check(w);
-        w->phase = CAL_DECK_PHASE_FINISH;
-        return 0;
     case CAL_DECK_PHASE_HOLD:
         if (!w->half) {
             build_mag(&w->p, w->t, w->tri);
@@ -673,6 +655,24 @@ __attribute__((noinline)) int cal_plane_deck_iterate(struct cal_plane_deck_work 
     }
 }
 
+/* FINISH's limits on θ (unpacked into w->w, w->h): the dip residual (ACCELERATION: the
+ * tilt is unusable), then the turn through the correction — scale, residual
+ * (RESIDUAL_TOO_LARGE). pj is filled when the dip passes. */
+static enum cal_reason judge_limits(struct cal_plane_deck_work *w, float *dip_rms, struct points_judgement *pj)
+{
+    struct cal_plane_deck_problem *p = &w->p;
+    unpack(p, w->t, &w->w, &w->h);
+    float rm, rd;
+    block_rms(p, w->t, &rm, &rd);
+    *dip_rms = rd / p->field_ut;
+    if (!(*dip_rms <= CAL_DECK_MAX_DIP_RMS)) {
+        return CAL_FAIL_ACCELERATION;
+    }
+    judge_turn(p, &w->w, w->h, w->horiz0, rm, rd, pj);
+    return (100.0f * pj->residual_rms_ut / pj->horiz_ut <= w->max_residual_pct) ? CAL_OK
+                                                                              : CAL_FAIL_RESIDUAL_TOO_LARGE;
+}
+
 enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
 {
     if (w->phase != CAL_DECK_PHASE_FINISH) {
@@ -681,16 +681,19 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
     struct cal_plane_deck_problem *p = &w->p;
     struct cal_result *io = w->io;
     struct cal_deck_info *info = w->info;
-    unpack(p, w->t, &w->w, &w->h);
-    float rm, rd;
-    block_rms(p, w->t, &rm, &rd);
-    info->dip_rms = rd / p->field_ut;
-    if (!(info->dip_rms <= CAL_DECK_MAX_DIP_RMS)) {
-        return work_fail(w, CAL_FAIL_ACCELERATION);   /* the tilt is unusable */
-    }
-    /* The turn through the correction: scale, residual; the heading coverage of the turn. */
+    float dip_rms;
     struct points_judgement pj;
-    judge_turn(p, &w->w, w->h, w->horiz0, rm, rd, &pj);
+    enum cal_reason why = judge_limits(w, &dip_rms, &pj);
+    if (why != CAL_OK && info->debiased) {
+        /* A correction these limits refuse: the plain solution back, not a refused turn. */
+        info->debiased = 0;
+        debias_refuse(w);
+        why = judge_limits(w, &dip_rms, &pj);
+    }
+    info->dip_rms = dip_rms;
+    if (why == CAL_FAIL_ACCELERATION) {
+        return work_fail(w, why);   /* the tilt is unusable */
+    }
     w->horiz = pj.horiz_ut;
     w->vert = pj.vert_ut;
     w->horiz_fit = w->horiz / pj.scale;   /* at the scale of θ */
@@ -698,8 +701,8 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
     struct cal_quality *q = &io->quality;
     q->residual_rms_ut = pj.residual_rms_ut;
     q->residual_pct = 100.0f * q->residual_rms_ut / w->horiz;
-    if (!(q->residual_pct <= w->max_residual_pct)) {
-        return work_fail(w, CAL_FAIL_RESIDUAL_TOO_LARGE);
+    if (why != CAL_OK) {
+        return work_fail(w, why);
     }
     q->coverage_pct = w->turn.coverage_pct;
     if (!(w->turn.gap_deg <= w->max_gap_deg)) {

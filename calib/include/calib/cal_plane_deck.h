@@ -117,8 +117,8 @@ struct cal_deck_info {
  * (float32 rounding keeps the steps of a well-determined run wandering at 1e-5..6e-5, so
  * an absolute test alone refused good corrections by chance); a correction the data
  * barely determine contracts too slowly for that — the correction is small, the corrected
- * W's symmetric part is positive definite and the parameters are valid; then the
- * corrected solution must also pass FINISH's dip and residual limits. Otherwise the plain
+ * W's symmetric part is positive definite and the parameters are valid; then, in FINISH,
+ * the corrected solution must also pass the dip and residual limits. Otherwise the plain
  * solution stays (info->debiased = 0).
  * The figure's systematic part: s, the largest heading difference between the plain and
  * the corrected solution over the test attitudes. Not applied, the whole bias s is a
@@ -188,7 +188,6 @@ enum cal_deck_phase {
     CAL_DECK_PHASE_HOLD,            /* data-only errors: which terms to hold */
     CAL_DECK_PHASE_SECOND_RUN,      /* Gauss–Newton with the held terms */
     CAL_DECK_PHASE_DEBIAS,          /* Gauss–Newton without the noise's share (above) */
-    CAL_DECK_PHASE_DEBIAS_CHECK,    /* the corrected solution against FINISH's limits */
     CAL_DECK_PHASE_FINISH,          /* dip check, retained points, parameters */
     CAL_DECK_PHASE_PREDICT_BEGIN,   /* covariance for the prediction */
     CAL_DECK_PHASE_PREDICT,         /* test attitudes of the heading figure */
