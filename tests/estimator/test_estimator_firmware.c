@@ -68,8 +68,7 @@ static int setup(void **state)
 static const char *cmd(const char *line)
 {
     fake_board_tx_clear(&board);
-    assert_true(fake_board_rx(&board, line));
-    assert_true(fake_board_rx(&board, "\r\n"));
+    assert_true(fake_board_rx_line(&board, line));
     for (int i = 0; i < 8 && board.rx_count > 0; i++) {
         app_poll(&app);
     }

@@ -71,8 +71,7 @@ static void store_mutated(uint8_t kind_sel, uint8_t base, const uint8_t *pairs, 
 
 static void ask(const char *line)
 {
-    fake_board_rx(&board, line);
-    fake_board_rx(&board, "\r\n");
+    fake_board_rx_line(&board, line);
     app_poll(&app);
     if (fuzz_tx_has(&board, "$PMCL,ERR,")) {
         fuzz_fail("a reply printing a stored record is an error", board.tx, board.tx_len);

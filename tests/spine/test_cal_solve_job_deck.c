@@ -77,8 +77,7 @@ static void poll_samples(int n)
 
 static void send(const char *line)
 {
-    fake_board_rx(&board, line);
-    fake_board_rx(&board, "\r\n");
+    fake_board_rx_line(&board, line);
 }
 
 static int setup(void **state)

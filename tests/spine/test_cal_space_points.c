@@ -41,8 +41,7 @@ static int setup(void **state)
 
 static void send(const char *line)
 {
-    fake_board_rx(&board, line);
-    fake_board_rx(&board, "\r\n");
+    fake_board_rx_line(&board, line);
 }
 
 static void test_collection_state_per_mode(void **state)

@@ -32,8 +32,7 @@ static uint64_t t_next_us;
 static const char *cmd(const char *line)
 {
     fake_board_tx_clear(&board);
-    fake_board_rx(&board, line);
-    fake_board_rx(&board, "\r\n");
+    fake_board_rx_line(&board, line);
     app_poll(&app);
     while (app_solve_busy(&app)) {
         app_poll(&app);   /* CAL,END: the solve job's steps, then its RESULT */

@@ -35,8 +35,7 @@ static const char *boot(void)
 static const char *cmd(const char *line)
 {
     fake_board_tx_clear(&board);
-    fake_board_rx(&board, line);
-    fake_board_rx(&board, "\r\n");
+    fake_board_rx_line(&board, line);
     app_poll(&app);
     return board.tx;
 }

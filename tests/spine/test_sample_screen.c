@@ -62,8 +62,7 @@ static void push(const struct hal_sample *s)
 static const char *cmd(const char *line)
 {
     fake_board_tx_clear(&board);
-    fake_board_rx(&board, line);
-    fake_board_rx(&board, "\r\n");
+    fake_board_rx_line(&board, line);
     app_poll(&app);
     return board.tx;
 }

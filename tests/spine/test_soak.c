@@ -236,8 +236,7 @@ static void test_soak_flash_contents(void **state)
 static void assert_acked(const char *line)
 {
     fake_board_tx_clear(&board);
-    fake_board_rx(&board, line);
-    fake_board_rx(&board, "\r\n");
+    fake_board_rx_line(&board, line);
     app_poll(&app);
     static struct nmea_line lines[8];
     int n = nmea_split_stream(board.tx, board.tx_len, lines, 8);

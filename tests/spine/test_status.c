@@ -57,8 +57,7 @@ static int setup_uncalibrated(void **state)
 
 static void send(const char *line)
 {
-    fake_board_rx(&board, line);
-    fake_board_rx(&board, "\r\n");
+    fake_board_rx_line(&board, line);
     app_poll(&app);
 }
 

@@ -107,6 +107,12 @@ int fake_board_rx(struct fake_board *b, const char *s)
     return fake_board_rx_bytes(b, (const uint8_t *)s, strlen(s));
 }
 
+int fake_board_rx_line(struct fake_board *b, const char *line)
+{
+    const int queued = fake_board_rx(b, line);
+    return fake_board_rx(b, "\r\n") && queued;
+}
+
 int fake_board_push_sample(struct fake_board *b, const struct hal_sample *s)
 {
     if (b->sample_count >= FAKE_BOARD_SAMPLES) {

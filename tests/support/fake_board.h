@@ -42,6 +42,9 @@ struct fake_board {
 void fake_board_init(struct fake_board *b);
 /* Queue serial bytes (a NUL-terminated string). Returns 0 when the queue is full. */
 int fake_board_rx(struct fake_board *b, const char *s);
+/* Queue one command line and its CR LF (the CR LF even when the line did not fit, as two
+ * fake_board_rx calls would). Returns 1 when both were queued. */
+int fake_board_rx_line(struct fake_board *b, const char *line);
 int fake_board_rx_bytes(struct fake_board *b, const uint8_t *data, size_t len);
 /* Queue one sample; now_us becomes its t_us when the firmware reads it. */
 int fake_board_push_sample(struct fake_board *b, const struct hal_sample *s);
