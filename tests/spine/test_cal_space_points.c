@@ -83,26 +83,28 @@ static const double H[3] = {18.0, -11.0, 24.0};
 static const double FIELD = 48.0, DIP_DEG = 62.0;
 
 /* Board → level frame (x north, y east, z down) for yaw, pitch, roll (ZYX). */
-static void attitude(double yaw_deg, double pitch_deg, double roll_deg, double c[3][3])
+static void attitude(double yaw_deg, double pitch_deg, double roll_deg, double c_board_to_level[3][3])
 {
     double y = yaw_deg * PI_D / 180.0, p = pitch_deg * PI_D / 180.0, r = roll_deg * PI_D / 180.0;
     double cy = cos(y), sy = sin(y), cp = cos(p), sp = sin(p), cr = cos(r), sr = sin(r);
-    double m[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
-                      {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
-                      {-sp, cp * sr, cp * cr}};
-    memcpy(c, m, sizeof m);
+    double rows[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
+                        {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
+                        {-sp, cp * sr, cp * cr}};
+    memcpy(c_board_to_level, rows, sizeof rows);
 }
 
-static void board_vectors(const double c[3][3], double b[3], double g[3], double m[3])
+static void board_vectors(const double c_board_to_level[3][3], double g_board[3], double m_sensor_ut[3])
 {
     const double dip = DIP_DEG * PI_D / 180.0;
-    const double nav[3] = {FIELD * cos(dip), 0.0, FIELD * sin(dip)};
+    const double b_level_ut[3] = {FIELD * cos(dip), 0.0, FIELD * sin(dip)};
+    double b_board_ut[3];
     for (int i = 0; i < 3; i++) {
-        b[i] = c[0][i] * nav[0] + c[1][i] * nav[1] + c[2][i] * nav[2];
-        g[i] = c[2][i];
+        b_board_ut[i] = c_board_to_level[0][i] * b_level_ut[0] + c_board_to_level[1][i] * b_level_ut[1] +
+                        c_board_to_level[2][i] * b_level_ut[2];
+        g_board[i] = c_board_to_level[2][i];
     }
     for (int i = 0; i < 3; i++) {
-        m[i] = D[i][0] * b[0] + D[i][1] * b[1] + D[i][2] * b[2] + H[i];
+        m_sensor_ut[i] = D[i][0] * b_board_ut[0] + D[i][1] * b_board_ut[1] + D[i][2] * b_board_ut[2] + H[i];
     }
 }
 
@@ -110,12 +112,13 @@ static void board_vectors(const double c[3][3], double b[3], double g[3], double
  * a POINT 0.1 s in. */
 static void hold_and_point(double yaw, double pitch, double roll)
 {
-    double c[3][3], b[3], g[3], m[3];
-    attitude(yaw, pitch, roll, c);
-    board_vectors(c, b, g, m);
+    double c_board_to_level[3][3], g_board[3], m_sensor_ut[3];
+    attitude(yaw, pitch, roll, c_board_to_level);
+    board_vectors(c_board_to_level, g_board, m_sensor_ut);
     for (int k = 0; k < 60; k++) {
         double d = 1e-4 * (double)((k * 7) % 5 - 2);
-        struct hal_sample s = fake_sample(t_us, m[0] + d, m[1] - d, m[2] + d, g[0], g[1], g[2]);
+        struct hal_sample s = fake_sample(t_us, m_sensor_ut[0] + d, m_sensor_ut[1] - d, m_sensor_ut[2] + d, g_board[0],
+                                          g_board[1], g_board[2]);
         t_us += 20000u;
         fake_board_push_sample(&board, &s);
         if (k == 5) {
@@ -141,10 +144,11 @@ static int end_and_step(void)
     send("$PMCL,CAL,END");
     int passes = 0;
     while (strstr(board.tx, "$PMCL,CAL,RESULT") == NULL && passes < 400) {
-        double c[3][3], b[3], g[3], m[3];
-        attitude(0.0, 0.0, 0.0, c);
-        board_vectors(c, b, g, m);
-        struct hal_sample s = fake_sample(t_us, m[0], m[1], m[2], g[0], g[1], g[2]);
+        double c_board_to_level[3][3], g_board[3], m_sensor_ut[3];
+        attitude(0.0, 0.0, 0.0, c_board_to_level);
+        board_vectors(c_board_to_level, g_board, m_sensor_ut);
+        struct hal_sample s = fake_sample(t_us, m_sensor_ut[0], m_sensor_ut[1], m_sensor_ut[2], g_board[0], g_board[1],
+                                          g_board[2]);
         t_us += 20000u;
         fake_board_push_sample(&board, &s);
         app_poll(&app);
@@ -211,13 +215,15 @@ static double worst_heading_error_deg(const struct onsite_params *p)
 {
     double worst = 0.0;
     for (int k = 0; k < 36; k++) {
-        double c[3][3], b[3], g[3], m[3];
-        attitude(10.0 * k + 5.0, (k % 5 - 2) * 25.0, (k % 7 - 3) * 18.0, c);
-        board_vectors(c, b, g, m);
-        vec3f_t mc = onsite_apply(p, vec3f((float)m[0], (float)m[1], (float)m[2]));
-        const double v[3] = {mc.x, mc.y, mc.z};
-        double north = c[0][0] * v[0] + c[0][1] * v[1] + c[0][2] * v[2];
-        double east = c[1][0] * v[0] + c[1][1] * v[1] + c[1][2] * v[2];
+        double c_board_to_level[3][3], g_board[3], m_sensor_ut[3];
+        attitude(10.0 * k + 5.0, (k % 5 - 2) * 25.0, (k % 7 - 3) * 18.0, c_board_to_level);
+        board_vectors(c_board_to_level, g_board, m_sensor_ut);
+        vec3f_t mc = onsite_apply(p, vec3f((float)m_sensor_ut[0], (float)m_sensor_ut[1], (float)m_sensor_ut[2]));
+        const double v_sensor_ut[3] = {mc.x, mc.y, mc.z};
+        double north = c_board_to_level[0][0] * v_sensor_ut[0] + c_board_to_level[0][1] * v_sensor_ut[1] +
+                       c_board_to_level[0][2] * v_sensor_ut[2];
+        double east = c_board_to_level[1][0] * v_sensor_ut[0] + c_board_to_level[1][1] * v_sensor_ut[1] +
+                      c_board_to_level[1][2] * v_sensor_ut[2];
         worst = fmax(worst, fabs(atan2(east, north)) * 180.0 / PI_D);
     }
     return worst;
