@@ -39,36 +39,77 @@ static void unpack(const struct cal_plane_deck_problem *p, const float *t, mat3f
     *h = vec3f(p->s * t[T_HX], p->s * t[T_HY], p->s * t[T_HZ]);
 }
 
-/* Magnitude block: R_e·v with v the quadric (|W(m − h)|² − F²)/(2F) in u = (m − c0)/se
- * (µT per sample, ≈ the error of |b|). */
-static void mag_block(const struct cal_plane_deck_problem *p, const float *t, float *out)
+/* Row and column in W of each W term of θ. */
+static const unsigned char W_ROW[9] = {0, 0, 1, 1, 0, 1, 2, 2, 2};
+static const unsigned char W_COL[9] = {0, 1, 0, 1, 2, 2, 0, 1, 2};
+
+/* The quadric's 10 coefficients (ellipsoid_fit.h's order) from Q, Q·e and eᵀQe, times k. */
+static void quadric_terms(const mat3f_t *q, vec3f_t qe, float eqe, float k, float *v)
+{
+    const float c[N_MAG] = {q->m[0][0], q->m[1][1], q->m[2][2], q->m[0][1], q->m[0][2], q->m[1][2],
+                            -qe.x,      -qe.y,      -qe.z,      eqe};
+    for (int i = 0; i < N_MAG; i++) {
+        v[i] = k * c[i];
+    }
+}
+
+/* Magnitude block before R_e: v, the quadric (|W(m − h)|² − F²)/(2F) in u = (m − c0)/se
+ * (the block R_e·v is in µT per sample, ≈ the error of |b|), with Q = WᵀW and
+ * e = (h − c0)/se. dv (NULL: not wanted): ∂v/∂θ_k in dv[k], analytic — v is quadratic in
+ * each W term and in h, so these are exactly what central differences would give. */
+static void mag_coeffs(const struct cal_plane_deck_problem *p, const float *t, float *v, float (*dv)[N_DIP])
 {
     mat3f_t w;
     vec3f_t h;
     unpack(p, t, &w, &h);
     const float se = p->mag->scale_ut;
-    vec3f_t e = vec3f_scale(vec3f_sub(h, p->mag->centre_ut), 1.0f / se);
-    mat3f_t wt = mat3f_transpose(&w);
-    mat3f_t q = mat3f_mul(&wt, &w);
-    vec3f_t qe = mat3f_mul_vec(&q, e);
-    float k = se * se / (2.0f * p->field_ut);
-    float v[N_MAG] = {q.m[0][0], q.m[1][1], q.m[2][2], q.m[0][1], q.m[0][2], q.m[1][2], -qe.x, -qe.y, -qe.z,
-                      vec3f_dot(e, qe) - p->field_ut * p->field_ut / (se * se)};
-    for (int i = 0; i < N_MAG; i++) {
-        v[i] *= k;
+    const vec3f_t e = vec3f_scale(vec3f_sub(h, p->mag->centre_ut), 1.0f / se);
+    const mat3f_t wt = mat3f_transpose(&w);
+    const mat3f_t q = mat3f_mul(&wt, &w);
+    const vec3f_t qe = mat3f_mul_vec(&q, e);
+    const float k = se * se / (2.0f * p->field_ut);
+    quadric_terms(&q, qe, vec3f_dot(e, qe) - p->field_ut * p->field_ut / (se * se), k, v);
+    if (!dv) {
+        return;
     }
+    for (int n = 0; n <= T_W33; n++) {
+        /* ∂Q/∂W_ij = e_j·w_iᵀ + w_i·e_jᵀ (w_i: row i of W). */
+        const int i = W_ROW[n], j = W_COL[n];
+        mat3f_t dq = {{{0.0f}}};
+        for (int b = 0; b < 3; b++) {
+            dq.m[j][b] += w.m[i][b];
+            dq.m[b][j] += w.m[i][b];
+        }
+        const vec3f_t dqe = mat3f_mul_vec(&dq, e);
+        quadric_terms(&dq, dqe, vec3f_dot(e, dqe), k, dv[n]);
+    }
+    const mat3f_t zero = {{{0.0f}}};
+    const float ds = p->s / se;   /* ∂e/∂θ_h */
+    const float qev[3] = {qe.x, qe.y, qe.z};
+    for (int c = 0; c < 3; c++) {
+        const vec3f_t dqe = vec3f(ds * q.m[0][c], ds * q.m[1][c], ds * q.m[2][c]);
+        quadric_terms(&zero, dqe, 2.0f * ds * qev[c], k, dv[T_HX + c]);
+    }
+}
+
+static void mag_block(const struct cal_plane_deck_problem *p, const float *t, float *out)
+{
+    float v[N_MAG];
+    mag_coeffs(p, t, v, NULL);
     linalg_tri_mul(p->mag->r, N_MAG, v, out);
 }
 
-/* Dip block: T·w with w the coefficients of gᵀ·W·(m − h) on [g⊗u, g] (µT; V centred out). */
-static void dip_block(const struct cal_plane_deck_problem *p, const float *t, float *out)
+/* Dip block before T: c, the coefficients of gᵀ·W·(m − h) on [g⊗u, g] (the block T·c is
+ * in µT; V centred out): sd·W by rows, then W·(c0 − h). dc (NULL: not wanted): ∂c/∂θ_k
+ * in dc[k] (c is linear in each term). */
+static void dip_coeffs(const struct cal_plane_deck_problem *p, const float *t, float *c, float (*dc)[N_DIP])
 {
     mat3f_t w;
     vec3f_t h;
     unpack(p, t, &w, &h);
     const float sd = p->dip->h.scale_ut;
-    vec3f_t k = mat3f_mul_vec(&w, vec3f_sub(p->dip->h.centre_ut, h));
-    float c[N_DIP];
+    const vec3f_t d = vec3f_sub(p->dip->h.centre_ut, h);
+    const vec3f_t k = mat3f_mul_vec(&w, d);
     for (int j = 0; j < 3; j++) {
         for (int i = 0; i < 3; i++) {
             c[3 * j + i] = sd * w.m[j][i];
@@ -77,6 +118,27 @@ static void dip_block(const struct cal_plane_deck_problem *p, const float *t, fl
     c[9] = k.x;
     c[10] = k.y;
     c[11] = k.z;
+    if (!dc) {
+        return;
+    }
+    memset(dc, 0, sizeof(float) * NP * N_DIP);
+    const float dv[3] = {d.x, d.y, d.z};
+    for (int n = 0; n <= T_W33; n++) {
+        const int i = W_ROW[n], j = W_COL[n];
+        dc[n][3 * i + j] = sd;
+        dc[n][9 + i] = dv[j];
+    }
+    for (int col = 0; col < 3; col++) {
+        for (int a = 0; a < 3; a++) {
+            dc[T_HX + col][9 + a] = -p->s * w.m[a][col];
+        }
+    }
+}
+
+static void dip_block(const struct cal_plane_deck_problem *p, const float *t, float *out)
+{
+    float c[N_DIP];
+    dip_coeffs(p, t, c, NULL);
     linalg_tri_mul(p->dip->r, N_DIP, c, out);
 }
 
@@ -99,35 +161,23 @@ static void block_rms(const struct cal_plane_deck_problem *p, const float *t, fl
     *rms_dip = sqrtf(sumsq(rd, N_DIP) / (float)(p->dip->h.count > 1 ? p->dip->h.count - 1 : 1));
 }
 
-/* One block's rows (0: magnitude, 1: dip) at θ, weighted, folded into tri: Jacobian by
- * central differences (the blocks are polynomials of low degree in θ). One block at a time
- * keeps the stack small. */
+/* One block's rows (0: magnitude, 1: dip) at θ, weighted, folded into tri: the block is
+ * R·c(θ) with R the moments' triangle, so its Jacobian is R·∂c/∂θ (analytic). One block at
+ * a time keeps the stack small. */
 static void fold_block(const struct cal_plane_deck_problem *p, const float *t, int dip, float *tri)
 {
     const int rows = dip ? N_DIP : N_MAG;
     const float weight = dip ? p->wd : p->wm;
+    const float *r = dip ? p->dip->r : p->mag->r;
     float r0[N_DIP], j[NP][N_DIP];
     if (dip) {
-        dip_block(p, t, r0);
+        dip_coeffs(p, t, r0, j);
     } else {
-        mag_block(p, t, r0);
+        mag_coeffs(p, t, r0, j);
     }
+    linalg_tri_mul(r, rows, r0, r0);
     for (int k = 0; k < NP; k++) {
-        float tp[NP], tm[NP], a[N_DIP], b[N_DIP];
-        memcpy(tp, t, sizeof tp);
-        memcpy(tm, t, sizeof tm);
-        tp[k] += FD_STEP;
-        tm[k] -= FD_STEP;
-        if (dip) {
-            dip_block(p, tp, a);
-            dip_block(p, tm, b);
-        } else {
-            mag_block(p, tp, a);
-            mag_block(p, tm, b);
-        }
-        for (int i = 0; i < rows; i++) {
-            j[k][i] = (a[i] - b[i]) / (2.0f * FD_STEP);
-        }
+        linalg_tri_mul(r, rows, j[k], j[k]);
     }
     float row[NCOL];
     for (int i = 0; i < rows; i++) {

@@ -20,7 +20,8 @@ static inline int linalg_tri_index(int n, int i, int j)
 }
 
 /* out = R·v for a packed upper triangle R of n columns (n >= 0). Row by row through the
- * packed layout; each out[i] sums R(i, j)·v[j] for j = i..n−1 in that order. O(n²). */
+ * packed layout; each out[i] sums R(i, j)·v[j] for j = i..n−1 in that order, so out may be
+ * v itself (row i reads no v[j] below i). O(n²). */
 void linalg_tri_mul(const float *r_packed, int n, const float *v, float *out);
 
 /* Fold one row of a design matrix into its packed R factor by Givens rotations, so that
