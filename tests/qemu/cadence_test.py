@@ -125,6 +125,7 @@ def main():
     ap.add_argument("--qemu-bench", required=True)
     ap.add_argument("--elf", required=True)
     ap.add_argument("--scenarios", required=True)
+    ap.add_argument("--only", help="run one case (SPACE_ROTATION, SPACE_POINTS, FACTORY, PLANE_CIRCLE_DECK)")
     args = ap.parse_args()
     if not shutil.which(os.environ.get("QEMU_SYSTEM_ARM", "qemu-system-arm")):
         print("qemu-system-arm not found")
@@ -138,6 +139,8 @@ def main():
                  # Gauss–Newton halves, its prediction (cal_plane_deck.h).
                  ("PLANE_CIRCLE_DECK", os.path.join(args.scenarios, "plane_deck_roll10.scn"), "PLANE_CIRCLE:0:2")]
         for name, scn, session in cases:
+            if args.only and name != args.only:
+                continue
             polls, result, bench = run_case(args, name, scn, session, work)
             steps = [p[4] for p in polls if p[4]]
             before, total = blocking(polls)
