@@ -17,7 +17,15 @@
 #define NCOL (NP + 1)
 #define GN_ITER 8   /* per run, the DEBIAS run's too */
 #define DEBIAS_CONTRACTION 1e-3f   /* converged: the step is this share of the first */
-#define FD_STEP 1e-3f
+/* Converged: the step is within this many standard errors (squared: ‖R·δ‖² in the weighted
+ * rows' units); the run contracts ~0.3 per iteration at worst, so what is left is a few
+ * hundredths of a standard error. */
+#define STEP_SIGMA_SQ (0.05f * 0.05f)
+/* Step control of the plain runs: at most this many halvings of a step that raises the
+ * weighted cost by more than COST_SLACK (its units: one standard error of a step moves it
+ * by ~1; float32 rounding of a sum of ~10⁴ leaves ~10⁻³). */
+#define GN_HALVINGS 6
+#define COST_SLACK 0.01f
 /* Weak prior (1 σ) on the vertical couplings and W33, and on hz (units of the scale). */
 #define PRIOR_SIGMA_W 0.1f
 #define PRIOR_SIGMA_HZ 0.5f
@@ -199,28 +207,47 @@ static void build_mag(const struct cal_plane_deck_problem *p, const float *t, fl
 
 /* The rest of build(): the dip rows, then the priors. (Two halves so that a solve-job step
  * holds one.) */
+/* Prior row n at θ into row (n < NP: the prior on θ_n; n == NP: W12 = W21, no rotation
+ * about the vertical). Returns 0 when that prior is off. */
+static int prior_row(const struct cal_plane_deck_problem *p, const float *t, int n, float *row)
+{
+    memset(row, 0, sizeof(float) * NCOL);
+    if (n < NP) {
+        row[n] = p->prior_w[n];
+        row[NP] = p->prior_w[n] * (t[n] - p->prior[n]);
+        return p->prior_w[n] > 0.0f;
+    }
+    row[T_W12] = 0.5f * p->rot_w;
+    row[T_W21] = -0.5f * p->rot_w;
+    row[NP] = 0.5f * p->rot_w * (t[T_W12] - t[T_W21]);
+    return p->rot_w > 0.0f;
+}
+
 static void build_rest(const struct cal_plane_deck_problem *p, const float *t, int with_priors, float *tri)
 {
     fold_block(p, t, 1, tri);
     float row[NCOL];
-    if (!with_priors) {
-        return;
-    }
-    for (int k = 0; k < NP; k++) {
-        if (p->prior_w[k] > 0.0f) {
-            memset(row, 0, sizeof row);
-            row[k] = p->prior_w[k];
-            row[NP] = p->prior_w[k] * (t[k] - p->prior[k]);
+    for (int n = 0; with_priors && n <= NP; n++) {
+        if (prior_row(p, t, n, row)) {
             linalg_qr_add_row(tri, NCOL, row);
         }
     }
-    if (p->rot_w > 0.0f) {
-        memset(row, 0, sizeof row);
-        row[T_W12] = 0.5f * p->rot_w;
-        row[T_W21] = -0.5f * p->rot_w;
-        row[NP] = 0.5f * p->rot_w * (t[T_W12] - t[T_W21]);
-        linalg_qr_add_row(tri, NCOL, row);
+}
+
+/* The weighted sum of squares the rows of build_mag + build_rest(with priors) have at θ
+ * (the current weights). */
+static float weighted_cost(const struct cal_plane_deck_problem *p, const float *t)
+{
+    float rm[N_MAG], rd[N_DIP], row[NCOL];
+    mag_block(p, t, rm);
+    dip_block(p, t, rd);
+    float cost = p->wm * p->wm * sumsq(rm, N_MAG) + p->wd * p->wd * sumsq(rd, N_DIP);
+    for (int n = 0; n <= NP; n++) {
+        if (prior_row(p, t, n, row)) {
+            cost += row[NP] * row[NP];
+        }
     }
+    return cost;
 }
 
 /* Inverse of the NP×NP leading upper triangle (row-major, upper). Returns -1 on a zero
@@ -511,9 +538,10 @@ static int gauss_newton_second_half(struct cal_plane_deck_problem *p, float *t, 
         }
     }
     float delta[NP] = {0};
-    float big = 0.0f;
+    float big = 0.0f, step_sq = 0.0f;
     for (int i = NP - 1; i >= 0; i--) {
         float s = y[i] - tri[linalg_tri_index(NCOL, i, NP)];
+        step_sq += s * s;   /* R·δ: the step in standard errors */
         for (int k = i + 1; k < NP; k++) {
             s -= tri[linalg_tri_index(NCOL, i, k)] * delta[k];
         }
@@ -524,15 +552,39 @@ static int gauss_newton_second_half(struct cal_plane_deck_problem *p, float *t, 
         }
         big = fmaxf(big, fabsf(delta[i]));
     }
+    if (!p->debias) {
+        /* A step that raises the cost (a turn the data barely determine: the quadric's
+         * curvature takes Gauss–Newton far off) is halved until it does not. The cost at θ
+         * is the folded residual column's. */
+        float before = 0.0f, trial[NP];
+        for (int i = 0; i <= NP; i++) {
+            const float r = tri[linalg_tri_index(NCOL, i, NP)];
+            before += r * r;
+        }
+        for (int n = 0; n < GN_HALVINGS; n++) {
+            for (int k = 0; k < NP; k++) {
+                trial[k] = t[k] + delta[k];
+            }
+            if (weighted_cost(p, trial) <= before + COST_SLACK) {
+                break;
+            }
+            for (int k = 0; k < NP; k++) {
+                delta[k] *= 0.5f;
+            }
+        }
+    }
     for (int k = 0; k < NP; k++) {
         t[k] += delta[k];
     }
     if (p->debias && !(p->debias_step0 > 0.0f)) {
         p->debias_step0 = big;
     }
-    /* 1e-5 of the scale: far below the noise. DEBIAS also when its step fell to 1e-3 of its
-     * first: float32 rounding keeps a converged run's steps near 1e-5 (cal_plane_deck.h). */
-    const int converged = big < 1e-5f || (p->debias && big < DEBIAS_CONTRACTION * p->debias_step0);
+    /* Converged: the step is a small share of the parameters' own standard errors (‖R·δ‖,
+     * the rows weighted by their residual RMS), or 1e-5 of the scale (far below the noise).
+     * DEBIAS also when its step fell to 1e-3 of its first: float32 rounding keeps a
+     * converged run's steps near 1e-5 (cal_plane_deck.h). */
+    const int converged = step_sq < STEP_SIGMA_SQ || big < 1e-5f ||
+                          (p->debias && big < DEBIAS_CONTRACTION * p->debias_step0);
     return converged ? 0 : 1;
 }
 
@@ -799,6 +851,28 @@ __attribute__((noinline)) int cal_plane_deck_predict_begin(struct cal_plane_deck
     return 0;
 }
 
+void cal_plane_deck_heading_gradient(const struct cal_plane_deck_problem *p, const float *theta,
+                                     const mat3f_t *c_carrier_to_ned, vec3f_t mag_ut, float horiz_ut, float *grad)
+{
+    mat3f_t w;
+    vec3f_t h;
+    unpack(p, theta, &w, &h);
+    /* ∂ψ/∂b: a small δb turns the field's horizontal part by its east component over H,
+     * and the heading the other way. */
+    const float k = -DEG_PER_RAD / horiz_ut;
+    const float c[3] = {k * c_carrier_to_ned->m[1][0], k * c_carrier_to_ned->m[1][1],
+                        k * c_carrier_to_ned->m[1][2]};
+    const vec3f_t d = vec3f_sub(mag_ut, h);
+    const float dv[3] = {d.x, d.y, d.z};
+    /* δb = δW·(m − h) − W·δh. */
+    for (int n = 0; n <= T_W33; n++) {
+        grad[n] = c[W_ROW[n]] * dv[W_COL[n]];
+    }
+    for (int col = 0; col < 3; col++) {
+        grad[T_HX + col] = -p->s * (c[0] * w.m[0][col] + c[1] * w.m[1][col] + c[2] * w.m[2][col]);
+    }
+}
+
 /* One test attitude of heading_sigma_deg: set = index / 12 (level, roll, pitch by the
  * tilt), heading (index % 12)·30°. */
 static void predict_attitude(struct cal_plane_deck_work *w, int index)
@@ -814,13 +888,8 @@ static void predict_attitude(struct cal_plane_deck_work *w, int index)
     vec3f_t g = mat3f_tmul_vec(&rnc, vec3f(0.0f, 0.0f, 1.0f));
     vec3f_t m = vec3f_add(mat3f_mul_vec(&w->winv, b), h);
     float grad[NP];
+    cal_plane_deck_heading_gradient(p, t, &rnc, m, w->horiz_fit, grad);
     const float h0 = heading_with(p, t, m, g);
-    for (int j = 0; j < NP; j++) {
-        float tp[NP];
-        memcpy(tp, t, sizeof tp);
-        tp[j] += FD_STEP;
-        grad[j] = angle_wrap_180(heading_with(p, tp, m, g) - h0) / FD_STEP;
-    }
     /* gradᵀ·cov·grad in the one-go order (j = 0..NP-1 for every i); the packed triangle is
      * read below the diagonal by symmetry. base[i]: index of (i, i). */
     int base[NP];

@@ -371,11 +371,12 @@ static void debias_converges_under_rounding(void **state)
 }
 
 /* A correction the guard keeps but FINISH's residual limit would refuse gives the plain
- * solution back, not a failed calibration: a ±7° / ±4° turn at 70° of dip and 200 nT
- * (seed 21) has a plain residual of 2.7 % and a corrected one of 3.9 %; under a 3.5 %
- * limit it calibrates, uncorrected, and its figure carries the bias (the plain fit's
- * error is ~6°, the figure must not claim the corrected one's). Under a 5 % limit the
- * correction stays. */
+ * solution back, not a failed calibration. ±10° / ±6° turns at 70° of dip and 200 nT (a
+ * correction of ~2.7°), under a limit just below the corrected residual: the plain
+ * solution's residual (a measure of the horizontal field, not the fit's objective) can lie
+ * on either side of it. Below: the turn calibrates, uncorrected, within the limit, and its
+ * figure carries the rejected correction (the shift); above: RESIDUAL_TOO_LARGE with that
+ * residual. Both must happen among the seeds, and never anything else. */
 static void refused_correction_keeps_the_plain_solution(void **state)
 {
     (void)state;
@@ -383,23 +384,41 @@ static void refused_correction_keeps_the_plain_solution(void **state)
     deck_dip_deg = 70.0;
     deck_noise_ut = 0.2;
     deck_distortion(&d, 0.0);
-    deck_turn(&d, 7.0, 4.0, 0.0, 21, &turn_buf);
-    struct cal_result res;
-    struct cal_deck_info info;
-    assert_int_equal(solve_turn_limit(&turn_buf, 3.5f, &res, &info), CAL_OK);
-    assert_int_equal(info.debiased, 0);
-    assert_true(res.quality.residual_pct <= 3.5f);
-    const double err = max_error_deg(&d, &res.params, 7.0);
-    const float reported = cal_plane_predict_max_deg(info.heading_sigma_deg, &res.params.a, 0.0f,
-                                                     info.rotation_fitted, 1);
-    printf("refused correction: residual %.2f %%, max error %.3f, shift %.3f, reported %.3f\n",
-           (double)res.quality.residual_pct, err, (double)info.shift_deg, (double)reported);
-    assert_true(info.shift_deg > 0.5f);   /* the rejected correction's size is in the figure */
-    assert_true(reported >= 0.5 * err);
-    struct cal_result res5;
-    struct cal_deck_info info5;
-    assert_int_equal(solve_turn_limit(&turn_buf, 5.0f, &res5, &info5), CAL_OK);
-    assert_int_equal(info5.debiased, 1);
+    int kept_plain = 0, refused = 0;
+    for (unsigned long long seed = 21; seed < 29; seed++) {
+        deck_turn(&d, 10.0, 6.0, 0.0, seed, &turn_buf);
+        struct cal_result res_c;
+        struct cal_deck_info info_c;
+        if (solve_turn_limit(&turn_buf, 10.0f, &res_c, &info_c) != CAL_OK || !info_c.debiased) {
+            continue;
+        }
+        const float limit = 0.999f * res_c.quality.residual_pct;
+        struct cal_result res;
+        struct cal_deck_info info;
+        const enum cal_reason why = solve_turn_limit(&turn_buf, limit, &res, &info);
+        if (why == CAL_FAIL_RESIDUAL_TOO_LARGE) {
+            assert_true(res.quality.residual_pct > limit);
+            refused++;
+            continue;
+        }
+        assert_int_equal(why, CAL_OK);
+        assert_int_equal(info.debiased, 0);
+        assert_true(res.quality.residual_pct <= limit);
+        const double err = max_error_deg(&d, &res.params, 10.0);
+        const float reported_c = cal_plane_predict_max_deg(info_c.heading_sigma_deg, &res_c.params.a, 0.0f,
+                                                           info_c.rotation_fitted, 1);
+        const float reported = cal_plane_predict_max_deg(info.heading_sigma_deg, &res.params.a, 0.0f,
+                                                         info.rotation_fitted, 1);
+        printf("seed %llu, refused correction: residual %.3f %% (corrected %.3f %%), max error %.3f, shift %.3f, "
+               "reported %.3f (corrected %.3f)\n",
+               seed, (double)res.quality.residual_pct, (double)res_c.quality.residual_pct, err,
+               (double)info.shift_deg, (double)reported, (double)reported_c);
+        assert_true(info.shift_deg > 0.5f);   /* the rejected correction's size is in the figure */
+        assert_true(reported >= 0.5 * err && reported > reported_c);
+        kept_plain++;
+    }
+    printf("plain solution kept %d, refused %d\n", kept_plain, refused);
+    assert_true(kept_plain >= 1 && refused >= 1);
     deck_dip_deg = 45.6;
     deck_noise_ut = 0.03;
 }
@@ -447,6 +466,81 @@ static void debias_guard_refuses_bad_corrections(void **state)
     assert_int_equal(cal_plane_deck_debias_ok(&w0, h0, &nan_w, h0, field, 1), 0);
 }
 
+/* 3×3 inverse by the adjugate (double). */
+static void mat_inverse3(const double a[3][3], double inv[3][3])
+{
+    const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                       a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                       a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            const int r0 = (j + 1) % 3, r1 = (j + 2) % 3, c0 = (i + 1) % 3, c1 = (i + 2) % 3;
+            inv[i][j] = (a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0]) / det;
+        }
+    }
+}
+
+/* The prediction's heading gradient (cal_plane_deck_heading_gradient) against central
+ * differences of the double-precision heading (seed eqs. 1-3, synth.c) of W·(m − h), at
+ * level and tilted test attitudes, for every one of the 12 parameters. */
+static void heading_gradient_matches_differences(void **state)
+{
+    (void)state;
+    struct cal_plane_deck_problem p;
+    memset(&p, 0, sizeof p);
+    p.s = 50.0f;
+    const float theta[CAL_DECK_PARAMS] = {1.05f, 0.03f, 0.01f, 0.96f, -0.02f, 0.03f,
+                                          0.02f, -0.01f, 1.02f, 0.2f,  -0.1f,  0.4f};
+    /* W by rows from θ's order (W11, W12, W21, W22, W13, W23, W31, W32, W33), h = s·θ_h. */
+    const double w[3][3] = {{theta[0], theta[1], theta[4]}, {theta[2], theta[3], theta[5]},
+                            {theta[6], theta[7], theta[8]}};
+    const double h[3] = {p.s * theta[9], p.s * theta[10], p.s * theta[11]};
+    const double att[4][3] = {{0.0, 0.0, 0.0}, {130.0, 0.0, 10.0}, {250.0, 10.0, 0.0}, {40.0, -8.0, 6.0}};
+    const double horiz = 21.0, vert = 40.0;
+    for (int a = 0; a < 4; a++) {
+        double c[3][3], b[3], g[3], winv[3][3];
+        synth_euler_to_c(att[a][0], att[a][1], att[a][2], c);
+        /* Field (H, 0, V) and gravity (0, 0, 1) in NED, into the carrier: Cᵀ·v. */
+        for (int i = 0; i < 3; i++) {
+            b[i] = c[0][i] * horiz + c[2][i] * vert;
+            g[i] = c[2][i];
+        }
+        mat_inverse3(w, winv);
+        double m[3];
+        for (int i = 0; i < 3; i++) {
+            m[i] = h[i] + winv[i][0] * b[0] + winv[i][1] * b[1] + winv[i][2] * b[2];
+        }
+        mat3f_t cf;
+        for (int i = 0; i < 3; i++) {
+            for (int j = 0; j < 3; j++) {
+                cf.m[i][j] = (float)c[i][j];
+            }
+        }
+        float grad[CAL_DECK_PARAMS];
+        cal_plane_deck_heading_gradient(&p, theta, &cf, vec3f((float)m[0], (float)m[1], (float)m[2]),
+                                        (float)horiz, grad);
+        for (int k = 0; k < CAL_DECK_PARAMS; k++) {
+            double hd[2];
+            for (int sgn = 0; sgn < 2; sgn++) {
+                const double step = sgn ? -1e-6 : 1e-6;
+                double t[CAL_DECK_PARAMS];
+                for (int n = 0; n < CAL_DECK_PARAMS; n++) {
+                    t[n] = theta[n] + ((n == k) ? step : 0.0);
+                }
+                const double wt[3][3] = {{t[0], t[1], t[4]}, {t[2], t[3], t[5]}, {t[6], t[7], t[8]}};
+                const double d[3] = {m[0] - p.s * t[9], m[1] - p.s * t[10], m[2] - p.s * t[11]};
+                double bc[3];
+                for (int i = 0; i < 3; i++) {
+                    bc[i] = wt[i][0] * d[0] + wt[i][1] * d[1] + wt[i][2] * d[2];
+                }
+                hd[sgn] = synth_heading_deg(g, bc);
+            }
+            double diff = synth_angle_diff_deg(hd[0], hd[1]) / 2e-6;
+            assert_true(fabs(grad[k] - diff) <= 1e-3 * fabs(diff) + 2e-3);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -460,6 +554,7 @@ int main(void)
         cmocka_unit_test(debias_guard_refuses_bad_corrections),
         cmocka_unit_test(refused_correction_keeps_the_plain_solution),
         cmocka_unit_test(debias_converges_under_rounding),
+        cmocka_unit_test(heading_gradient_matches_differences),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
