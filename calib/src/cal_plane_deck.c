@@ -1,7 +1,6 @@
 /* Attitude-aware plane fit on a rolling deck (cal_plane_deck.h). */
 #include "calib/cal_plane_deck.h"
 #include "calib/angles.h"
-#include "calib/attitude.h"
 #include "calib/cal_coverage.h"
 #include "calib/cal_plane.h"
 #include "calib/cal_plane_predict.h"
@@ -315,16 +314,6 @@ static mat3f_t carrier_to_ned(float psi, float th, float ph)
     return (mat3f_t){{{cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf},
                       {sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf},
                       {-st, ct * sf, ct * cf}}};
-}
-
-static float heading_with(const struct cal_plane_deck_problem *p, const float *t, vec3f_t m, vec3f_t g)
-{
-    mat3f_t w;
-    vec3f_t h;
-    unpack(p, t, &w, &h);
-    struct attitude att;
-    attitude_compute(g, mat3f_mul_vec(&w, vec3f_sub(m, h)), &att);
-    return att.heading_deg;
 }
 
 /* Data-only standard errors of θ (sd, from the triangle without priors) and of the
@@ -885,11 +874,9 @@ static void predict_attitude(struct cal_plane_deck_work *w, int index)
     float ph = (set == 1) ? w->tilt_eval * RAD_PER_DEG : 0.0f;
     mat3f_t rnc = carrier_to_ned((float)k * 30.0f * RAD_PER_DEG, th, ph);
     vec3f_t b = mat3f_tmul_vec(&rnc, vec3f(w->horiz_fit, 0.0f, w->vert_fit));
-    vec3f_t g = mat3f_tmul_vec(&rnc, vec3f(0.0f, 0.0f, 1.0f));
     vec3f_t m = vec3f_add(mat3f_mul_vec(&w->winv, b), h);
     float grad[NP];
     cal_plane_deck_heading_gradient(p, t, &rnc, m, w->horiz_fit, grad);
-    const float h0 = heading_with(p, t, m, g);
     /* gradᵀ·cov·grad in the one-go order (j = 0..NP-1 for every i); the packed triangle is
      * read below the diagonal by symmetry. base[i]: index of (i, i). */
     int base[NP];
@@ -908,8 +895,15 @@ static void predict_attitude(struct cal_plane_deck_work *w, int index)
     }
     w->ss += fmaxf(var, 0.0f);
     w->count++;
-    /* The systematic part: the other solution of the bias correction (cal_plane_deck.h). */
-    const float shift = fabsf(angle_wrap_180(heading_with(p, w->t_ref, m, g) - h0));
+    /* The systematic part: the other solution of the bias correction (cal_plane_deck.h).
+     * θ turns m into b, north in NED; the other solution's field, in NED, points the
+     * heading difference west of north (the attitude is the test attitude's). */
+    mat3f_t w_ref;
+    vec3f_t h_ref;
+    unpack(p, w->t_ref, &w_ref, &h_ref);
+    const vec3f_t b_ref = mat3f_mul_vec(&w_ref, vec3f_sub(m, h_ref));
+    const vec3f_t n_ref = mat3f_mul_vec(&rnc, b_ref);
+    const float shift = fabsf(atan2f(n_ref.y, n_ref.x)) * DEG_PER_RAD;
     if (isfinite(shift)) {
         w->shift_max_deg = fmaxf(w->shift_max_deg, shift);
     }
