@@ -12,10 +12,13 @@ void linalg_qr_add_row(float *r_packed, int n, float *row)
         }
         float *ri = &r_packed[linalg_tri_index(n, i, i)];
         float d = ri[0];
-        /* hypotf avoids overflow/underflow of d*d + x*x for extreme rows. */
-        float rho = hypotf(d, x);
-        float c = d / rho;
-        float s = x / rho;
+        /* sqrtf (one instruction on the FPU) where the squares are safe, which is every
+         * row the calibrations fold; hypotf, a library call, only for extreme rows. */
+        const float ss = d * d + x * x;
+        float rho = (ss > 1e-30f && ss < 1e30f) ? sqrtf(ss) : hypotf(d, x);
+        const float inv = 1.0f / rho;
+        float c = d * inv;
+        float s = x * inv;
         ri[0] = rho;
         row[i] = 0.0f;
         for (int j = i + 1; j < n; j++) {
