@@ -16,10 +16,10 @@
 #define NCOL (NP + 1)
 #define GN_ITER 8   /* per run, the DEBIAS run's too */
 #define DEBIAS_CONTRACTION 1e-3f   /* converged: the step is this share of the first */
-/* Converged: the step is within this many standard errors (squared: ‖R·δ‖² in the weighted
- * rows' units); the run contracts ~0.3 per iteration at worst, so what is left is a few
- * hundredths of a standard error. */
-#define STEP_SIGMA_SQ (0.05f * 0.05f)
+/* Converged: the step just taken was within this many standard errors (squared: ‖R·δ‖²
+ * in the weighted rows' units); the runs contract quadratically near the solution, ~0.3
+ * per iteration at worst, so what is left is below 0.1 of a standard error. */
+#define STEP_SIGMA_SQ (0.25f * 0.25f)
 /* Step control of the plain runs: at most this many halvings of a step that raises the
  * weighted cost by more than COST_SLACK (its units: one standard error of a step moves it
  * by ~1; float32 rounding of a sum of ~10⁴ leaves ~10⁻³). */
