@@ -16,9 +16,8 @@ void linalg_qr_add_row(float *r_packed, int n, float *row)
          * row the calibrations fold; hypotf, a library call, only for extreme rows. */
         const float ss = d * d + x * x;
         float rho = (ss > 1e-30f && ss < 1e30f) ? sqrtf(ss) : hypotf(d, x);
-        const float inv = 1.0f / rho;
-        float c = d * inv;
-        float s = x * inv;
+        float c = d / rho;
+        float s = x / rho;
         ri[0] = rho;
         row[i] = 0.0f;
         for (int j = i + 1; j < n; j++) {
