@@ -222,15 +222,20 @@ static int prior_row(const struct cal_plane_deck_problem *p, const float *t, int
     return p->rot_w > 0.0f;
 }
 
-static void build_rest(const struct cal_plane_deck_problem *p, const float *t, int with_priors, float *tri)
+static void add_priors(const struct cal_plane_deck_problem *p, const float *t, float *tri)
 {
-    fold_block(p, t, 1, tri);
     float row[NCOL];
-    for (int n = 0; with_priors && n <= NP; n++) {
+    for (int n = 0; n <= NP; n++) {
         if (prior_row(p, t, n, row)) {
             linalg_qr_add_row(tri, NCOL, row);
         }
     }
+}
+
+static void build_rest(const struct cal_plane_deck_problem *p, const float *t, float *tri)
+{
+    fold_block(p, t, 1, tri);
+    add_priors(p, t, tri);
 }
 
 /* The weighted sum of squares the rows of build_mag + build_rest(with priors) have at θ
@@ -271,13 +276,6 @@ static int tri_inverse(const float *tri, float inv[NP][NP])
     return 0;
 }
 
-/* The covariance is kept as its upper triangle (packed, NP columns): c(i, j) and c(j, i)
- * are the same sum of the same products, so either is the other bit for bit. */
-static float cov_at(const float *cov, int i, int j)
-{
-    return (i <= j) ? cov[linalg_tri_index(NP, i, j)] : cov[linalg_tri_index(NP, j, i)];
-}
-
 /* Standard errors from the triangle built at θ into sd[], the covariance into cov (packed
  * upper triangle). cov may share the triangle's memory: the triangle is read (inverted)
  * first. Singular: sd INFINITY, cov 0. */
@@ -316,15 +314,29 @@ static mat3f_t carrier_to_ned(float psi, float th, float ph)
                       {-st, ct * sf, ct * cf}}};
 }
 
-/* Data-only standard errors of θ (sd, from the triangle without priors) and of the
- * rotation about the vertical, (W12 − W21)/2, in deg (its heading effect is itself). cov:
- * scratch. */
-static float data_only_errors(const float *tri, float *sd, float *cov)
+/* Data-only standard errors of θ (sd, from the triangle without priors, which is left as
+ * it is) and of the rotation about the vertical, (W12 − W21)/2, in deg (its heading effect
+ * is itself): the covariance is R⁻¹R⁻ᵀ, so each is the norm of rows of R⁻¹. */
+static float data_only_errors(const float *tri, float *sd)
 {
-    std_errors_from(tri, sd, cov);
-    float rot_var = 0.25f * (cov_at(cov, T_W12, T_W12) + cov_at(cov, T_W21, T_W21) -
-                             2.0f * cov_at(cov, T_W12, T_W21));
-    return sqrtf(fmaxf(rot_var, 0.0f)) * DEG_PER_RAD;
+    float inv[NP][NP];
+    if (tri_inverse(tri, inv) != 0) {
+        for (int k = 0; k < NP; k++) {
+            sd[k] = INFINITY;
+        }
+        return INFINITY;
+    }
+    float rot_var = 0.0f;
+    for (int i = 0; i < NP; i++) {
+        float s = 0.0f;
+        for (int k = 0; k < NP; k++) {
+            s += inv[i][k] * inv[i][k];
+        }
+        sd[i] = sqrtf(s);
+        const float r = 0.5f * (inv[T_W12][i] - inv[T_W21][i]);
+        rot_var += r * r;
+    }
+    return sqrtf(rot_var) * DEG_PER_RAD;
 }
 
 /* Data-only determination: the heading effect of one standard error at the test tilt. */
@@ -492,6 +504,15 @@ static void noise_gradient(const struct cal_plane_deck_problem *p, const float *
     }
 }
 
+/* The DEBIAS run's σ² at the plain solution θ, fixed from then on. */
+static void debias_noise(struct cal_plane_deck_problem *p, const float *t)
+{
+    float rm, rd;
+    block_rms(p, t, &rm, &rd);
+    p->noise_var = noise_var_at(p, t, rm);
+    p->debias = 1;
+}
+
 /* One Gauss–Newton iteration with the current priors (the loop body of the one-go run),
  * in two halves: the weights and the magnitude rows, then the dip and prior rows and the
  * step. The second returns 1 when the run goes on, 0 when it converged, -1 on a
@@ -504,16 +525,23 @@ static void gauss_newton_first_half(struct cal_plane_deck_problem *p, const floa
         p->wm = 1.0f / fmaxf(rm, SIGMA_FLOOR_UT);
         p->wd = 1.0f / fmaxf(rd, SIGMA_FLOOR_UT);
         if (p->debias) {   /* its first iteration: at the plain solution itself */
-            p->noise_var = noise_var_at(p, t, rm);
-            p->debias = 1;
+            debias_noise(p, t);
         }
     }
     build_mag(p, t, tri);
 }
 
+static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const float *tri);
+
 static int gauss_newton_second_half(struct cal_plane_deck_problem *p, float *t, float *tri)
 {
-    build_rest(p, t, 1, tri);
+    build_rest(p, t, tri);
+    return gauss_newton_step(p, t, tri);
+}
+
+/* The step from the triangle of every row at θ (see gauss_newton_second_half). */
+static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const float *tri)
+{
     /* DEBIAS: the noise's share out of the objective, Rᵀ·y = v (y 0 otherwise). */
     float y[NP] = {0};
     if (p->debias) {
@@ -586,8 +614,8 @@ static int hold_decision(struct cal_plane_deck_work *w)
     struct cal_deck_info *info = w->info;
     const float horiz0 = w->horiz0;
     float sd[NP];
-    build_rest(p, t, 0, w->tri);
-    float rot_sd_deg = data_only_errors(w->tri, sd, w->tri);   /* the triangle's memory */
+    fold_block(p, t, 1, w->tri);
+    float rot_sd_deg = data_only_errors(w->tri, sd);
     int hold = 0;
     if (isfinite(rot_sd_deg) && rot_sd_deg <= CAL_DECK_TERM_MAX_DEG && isfinite(sd[T_W12])) {
         info->rotation_fitted = 1;
@@ -688,6 +716,36 @@ static void debias_guard(struct cal_plane_deck_work *w, int converged)
     debias_refuse(w);
 }
 
+/* After a step of the current run: it goes on, or it ends and the next stage begins.
+ * Returns 1 while more calls are needed. */
+static int run_continue(struct cal_plane_deck_work *w, int more)
+{
+    const int debias = (w->phase == CAL_DECK_PHASE_DEBIAS);
+    if (more < 0 && !debias) {
+        (void)work_fail(w, CAL_FAIL_NUMERICAL);
+        return 0;
+    }
+    w->it++;
+    if (more > 0 && w->it < GN_ITER) {
+        return 1;
+    }
+    w->it = 0;
+    if (debias) {
+        debias_guard(w, more == 0);
+        /* Kept, with no term held: its last triangle is the prediction's (the same
+         * weights and weak priors, one converged step away). */
+        w->tri_ready = w->info->debiased && memcmp(w->p.prior_w, w->weak_w, sizeof w->weak_w) == 0;
+        w->phase = CAL_DECK_PHASE_FINISH;
+        return 0;
+    }
+    if (w->phase == CAL_DECK_PHASE_FIRST_RUN) {
+        w->phase = CAL_DECK_PHASE_HOLD;
+    } else {
+        debias_begin(w);
+    }
+    return 1;
+}
+
 /* The iterating stages are noinline: with LTO their frames would otherwise join the solve
  * job's step frame, which is on the stack under every other mode's stages too. */
 __attribute__((noinline)) int cal_plane_deck_iterate(struct cal_plane_deck_work *w)
@@ -698,49 +756,32 @@ __attribute__((noinline)) int cal_plane_deck_iterate(struct cal_plane_deck_work 
         return w->phase != CAL_DECK_PHASE_DONE;
     case CAL_DECK_PHASE_FIRST_RUN:
     case CAL_DECK_PHASE_SECOND_RUN:
-    case CAL_DECK_PHASE_DEBIAS: {
+    case CAL_DECK_PHASE_DEBIAS:
         if (!w->half) {
             gauss_newton_first_half(&w->p, w->t, w->tri);
             w->half = 1;
             return 1;
         }
         w->half = 0;
-        int more = gauss_newton_second_half(&w->p, w->t, w->tri);
-        const int debias = (w->phase == CAL_DECK_PHASE_DEBIAS);
-        if (more < 0 && !debias) {
-            (void)work_fail(w, CAL_FAIL_NUMERICAL);
-            return 0;
-        }
-        w->it++;
-        if (more > 0 && w->it < GN_ITER) {
-            return 1;
-        }
-        w->it = 0;
-        if (debias) {
-            debias_guard(w, more == 0);
-            w->phase = CAL_DECK_PHASE_FINISH;
-            return 0;
-        }
-        if (w->phase == CAL_DECK_PHASE_FIRST_RUN) {
-            w->phase = CAL_DECK_PHASE_HOLD;
-        } else {
-            debias_begin(w);
-        }
-        return 1;
-    }
+        return run_continue(w, gauss_newton_second_half(&w->p, w->t, w->tri));
     case CAL_DECK_PHASE_HOLD:
         if (!w->half) {
-            build_mag(&w->p, w->t, w->tri);
+            /* The weights at θ, as the next run's first iteration takes them. */
+            gauss_newton_first_half(&w->p, w->t, w->tri);
             w->half = 1;
             return 1;
         }
         w->half = 0;
         if (hold_decision(w)) {
-            w->phase = CAL_DECK_PHASE_SECOND_RUN;
-        } else {
-            debias_begin(w);
+            w->phase = CAL_DECK_PHASE_SECOND_RUN;   /* from the held θ: its own rows */
+            return 1;
         }
-        return 1;
+        /* Nothing held: θ, the weights and the data rows are the DEBIAS run's first
+         * iteration's; its noise, the priors and the step complete it. */
+        debias_begin(w);
+        debias_noise(&w->p, w->t);
+        add_priors(&w->p, w->t, w->tri);
+        return run_continue(w, gauss_newton_step(&w->p, w->t, w->tri));
     default:
         return 0;
     }
@@ -778,6 +819,7 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
     if (why != CAL_OK && info->debiased) {
         /* A correction these limits refuse: the plain solution back, not a refused turn. */
         info->debiased = 0;
+        w->tri_ready = 0;
         debias_refuse(w);
         why = judge_limits(w, &dip_rms, &pj);
     }
@@ -818,14 +860,16 @@ __attribute__((noinline)) int cal_plane_deck_predict_begin(struct cal_plane_deck
     if (w->phase != CAL_DECK_PHASE_PREDICT_BEGIN) {
         return 0;
     }
-    if (!w->half) {
-        build_mag(&w->p, w->t, w->tri);
-        w->half = 1;
-        return 1;
+    if (!w->tri_ready) {
+        if (!w->half) {
+            build_mag(&w->p, w->t, w->tri);
+            w->half = 1;
+            return 1;
+        }
+        w->half = 0;
+        build_rest(&w->p, w->t, w->tri);
     }
-    w->half = 0;
     float sd[NP];
-    build_rest(&w->p, w->t, 1, w->tri);
     std_errors_from(w->tri, sd, w->cov);   /* cov over the triangle (read first) */
     mat3f_t wt;
     vec3f_t h;

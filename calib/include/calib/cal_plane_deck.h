@@ -207,6 +207,8 @@ struct cal_plane_deck_work {
     int it;                             /* iteration within the current run */
     int half;                           /* 1: the triangle's magnitude rows are in */
     int attitude;                       /* next test attitude */
+    int tri_ready;                      /* 1: tri holds the prediction's triangle (the kept
+                                         * DEBIAS run's last one) */
     int count;
     struct cal_plane_turn turn;         /* copied: the caller's may go */
     float tilt_max_deg, max_residual_pct, max_gap_deg;
