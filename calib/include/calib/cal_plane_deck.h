@@ -20,7 +20,9 @@
  * it is fitted when determined, and held at 0 (W12 = W21) otherwise — the plane modes'
  * reported figure then carries it (cal_plane_predict.h).
  * Gauss–Newton from the 2-D solution, each block weighted by its own residual RMS, a weak
- * prior on the vertical terms; every step is a Givens QR of 29 rows (no normal equations).
+ * prior on the vertical terms; every step is a Givens QR of the rows (no normal equations),
+ * the Jacobian analytic (R·∂c/∂θ). A run stops when its step was within 0.25 of the
+ * parameters' standard errors; a plain run's step that raises the weighted cost is halved.
  *
  * Observability: a term is "determined" when the data alone (without the prior) fix it
  * well enough that its error would move the heading at CAL_DECK_EVAL_TILT_DEG of tilt by
@@ -246,7 +248,8 @@ enum cal_reason cal_plane_deck_begin(struct cal_plane_deck_work *w, const struct
 /* Returns 1 while more calls are needed. */
 int cal_plane_deck_iterate(struct cal_plane_deck_work *w);
 enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w);
-/* Returns 1 while more calls are needed (two). */
+/* Returns 1 while more calls are needed (two; one when the kept DEBIAS run's last
+ * triangle is the prediction's: nothing held). */
 int cal_plane_deck_predict_begin(struct cal_plane_deck_work *w);
 /* Up to `attitudes` test attitudes; returns 1 while more are left. */
 int cal_plane_deck_predict(struct cal_plane_deck_work *w, int attitudes);
