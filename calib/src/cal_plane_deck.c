@@ -403,8 +403,12 @@ static int start(struct cal_plane_deck_work *w)
 {
     struct cal_result *io = w->io;
     const float horiz0 = io->quality.field_ut;
+    /* hz from the roll when the turn gave one (a vertical hard iron of the field's size
+     * otherwise costs Gauss–Newton several halved steps); the prior stays io's. */
+    const float hz_start = (w->turn.hz_roll_ut != 0.0f) ? w->turn.hz_roll_ut : io->hard_iron_ut.z;
+    const vec3f_t h_start = vec3f(io->hard_iron_ut.x, io->hard_iron_ut.y, hz_start);
     /* The mean levelled vertical of m − h over the turn: Σ gᵀm/n − ḡᵀh (cal_plane_turn.h). */
-    const float vz = w->turn.mean_vert_ut - vec3f_dot(w->turn.mean_down_carrier, io->hard_iron_ut);
+    const float vz = w->turn.mean_vert_ut - vec3f_dot(w->turn.mean_down_carrier, h_start);
     w->horiz0 = horiz0;
     struct cal_plane_deck_problem *p = &w->p;
     p->field_ut = sqrtf(horiz0 * horiz0 + vz * vz);
@@ -416,13 +420,13 @@ static int start(struct cal_plane_deck_work *w)
     const mat3f_t *w0 = &io->soft_w;
     const float w12 = 0.5f * (w0->m[0][1] + w0->m[1][0]);
     const float t0[NP] = {w0->m[0][0], w12, w12, w0->m[1][1], 0.0f, 0.0f, 0.0f, 0.0f, 1.0f,
-                          io->hard_iron_ut.x / p->s, io->hard_iron_ut.y / p->s, io->hard_iron_ut.z / p->s};
+                          h_start.x / p->s, h_start.y / p->s, h_start.z / p->s};
     memcpy(w->t, t0, sizeof w->t);
     for (int k = T_W13; k <= T_W33; k++) {
         p->prior[k] = (k == T_W33) ? 1.0f : 0.0f;
         p->prior_w[k] = 1.0f / PRIOR_SIGMA_W;
     }
-    p->prior[T_HZ] = w->t[T_HZ];
+    p->prior[T_HZ] = io->hard_iron_ut.z / p->s;
     p->prior_w[T_HZ] = 1.0f / PRIOR_SIGMA_HZ;
     p->rot_w = 1.0f / PRIOR_SIGMA_ROT;
     memcpy(w->weak_w, p->prior_w, sizeof w->weak_w);

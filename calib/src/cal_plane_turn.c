@@ -95,6 +95,7 @@ void cal_plane_turn_make(const struct cal_turn_bins *bins, const struct cal_plan
     float inv = (level->n > 0) ? 1.0f / (float)level->n : NAN;
     out->mean_vert_ut = level->vert_sum_ut * inv;
     out->mean_down_carrier = vec3f_scale(level->down_carrier_sum, inv);
+    out->hz_roll_ut = 0.0f;
 }
 
 float cal_ellipse_residual_rms_ut(const struct ellipse_acc *acc, const struct ellipse_solution *sol)

@@ -98,6 +98,7 @@ static enum cal_reason circle_solve(struct cal_session *s)
     plane_options(s, &opt);
     struct cal_plane_turn turn;
     cal_plane_turn_make(&t->bins, &s->level_acc, t->tilt_max_deg, &turn);
+    turn.hz_roll_ut = cal_deck_hz_est_ut(&s->hz_est);
     const float max_residual_pct = opt.max_residual_pct;
     s->deck.used = 0;
     s->deck.tilt_rms_deg = tilt_rms_deg;

@@ -110,6 +110,7 @@ static enum cal_reason calib_one_go(const struct cal_session *c, struct cal_resu
     want->quality.coverage_pct = fminf(100.0f, fabsf(t->unwrapped_deg) / 3.6f);
     struct cal_plane_turn turn;
     cal_plane_turn_make(&t->bins, &c->level_acc, t->tilt_max_deg, &turn);
+    turn.hz_roll_ut = cal_deck_hz_est_ut(&c->hz_est);
     enum cal_reason why = cal_plane_circle_solve(&c->plane_acc, &turn, &opt, want);
     assert_int_equal(why, CAL_OK);
     return cal_plane_deck_refine(&c->acc, &c->rot_acc, &turn, 0, tilt_rms_deg,

@@ -86,6 +86,8 @@ struct cal_plane_turn {
     float coverage_pct;    /* heading coverage (cal_turn_bins_coverage_pct) */
     float mean_vert_ut;    /* mean gᵀ·m */
     vec3f_t mean_down_carrier; /* mean unit gravity */
+    float hz_roll_ut;      /* vertical hard iron from the roll (cal_deck_hz_est_ut), 0 when not
+                            * known: set by the caller, the deck fit's start */
 };
 
 /* The summary of a turn from its bins, sums and largest tilt. */
