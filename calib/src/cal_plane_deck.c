@@ -19,7 +19,13 @@
 /* Converged: the step just taken was within this many standard errors (squared: ‖R·δ‖²
  * in the weighted rows' units); the runs contract quadratically near the solution, ~0.3
  * per iteration at worst, so what is left is below 0.1 of a standard error. */
-#define STEP_SIGMA_SQ (0.25f * 0.25f)
+#define STEP_SIGMA 0.25f
+#define STEP_SIGMA_SQ (STEP_SIGMA * STEP_SIGMA)
+/* The quadratic tests (gauss_newton_step): the next step predicted below this many
+ * standard errors; what a DEBIAS run's first step s leaves, ≤ this × s² (the largest of 60
+ * random deck turns, seeds 11 and 19 of tools/prediction_distribution.py: 0.038). */
+#define NEXT_STEP_SIGMA 0.05f
+#define DEBIAS_QUADRATIC 0.04f
 /* Step control of the plain runs: at most this many halvings of a step that raises the
  * weighted cost by more than COST_SLACK (its units: one standard error of a step moves it
  * by ~1; float32 rounding of a sum of ~10⁴ leaves ~10⁻³). */
@@ -560,6 +566,7 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
     }
     float delta[NP] = {0};
     float big = 0.0f, step_sq = 0.0f;
+    int halved = 0;
     for (int i = NP - 1; i >= 0; i--) {
         float s = y[i] - tri[linalg_tri_index(NCOL, i, NP)];
         step_sq += s * s;   /* R·δ: the step in standard errors */
@@ -592,20 +599,33 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
             for (int k = 0; k < NP; k++) {
                 delta[k] *= 0.5f;
             }
+            halved = 1;
         }
     }
     for (int k = 0; k < NP; k++) {
         t[k] += delta[k];
     }
-    if (p->debias && !(p->debias_step0 > 0.0f)) {
+    const int debias_first = p->debias && !(p->debias_step0 > 0.0f);
+    if (debias_first) {
         p->debias_step0 = big;
     }
     /* Converged: the step is a small share of the parameters' own standard errors (‖R·δ‖,
      * the rows weighted by their residual RMS), or 1e-5 of the scale (far below the noise).
      * DEBIAS also when its step fell to 1e-3 of its first: float32 rounding keeps a
      * converged run's steps near 1e-5 (cal_plane_deck.h). */
-    const int converged = step_sq < STEP_SIGMA_SQ || big < 1e-5f ||
-                          (p->debias && big < DEBIAS_CONTRACTION * p->debias_step0);
+    int converged = step_sq < STEP_SIGMA_SQ || big < 1e-5f ||
+                    (p->debias && big < DEBIAS_CONTRACTION * p->debias_step0);
+    /* Near the solution the runs contract quadratically (next ≈ s²/s_prev): a whole step
+     * whose successor would be below NEXT_STEP_SIGMA is the last. The DEBIAS run's first
+     * step, from the converged plain solution, is the first-order correction; what it
+     * leaves is ≲ DEBIAS_QUADRATIC·s² (measured), so a small one is the last too. A halved
+     * step says nothing of the rate. */
+    const float s = sqrtf(step_sq);
+    if (!halved) {
+        converged |= p->step_prev > 0.0f && s * s < NEXT_STEP_SIGMA * p->step_prev;
+        converged |= debias_first && DEBIAS_QUADRATIC * step_sq < STEP_SIGMA;
+    }
+    p->step_prev = halved ? 0.0f : s;
     return converged ? 0 : 1;
 }
 
@@ -734,6 +754,7 @@ static int run_continue(struct cal_plane_deck_work *w, int more)
         return 1;
     }
     w->it = 0;
+    w->p.step_prev = 0.0f;   /* the next run has its own rate */
     if (debias) {
         debias_guard(w, more == 0);
         /* Kept, with no term held: its last triangle is the prediction's (the same

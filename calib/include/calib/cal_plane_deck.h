@@ -181,6 +181,8 @@ struct cal_plane_deck_problem {
                               * weights still to be taken, 1: fixed) */
     float debias_step0;      /* the DEBIAS run's first step (largest |δ|): its convergence
                               * is judged against it */
+    float step_prev;         /* the run's last whole step in standard errors (‖R·δ‖); 0:
+                              * none, or it was halved */
 };
 
 enum cal_deck_phase {
