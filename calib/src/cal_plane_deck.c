@@ -210,8 +210,6 @@ static void build_mag(const struct cal_plane_deck_problem *p, const float *t, fl
     fold_block(p, t, 0, tri);
 }
 
-/* The rest of build(): the dip rows, then the priors. (Two halves so that a solve-job step
- * holds one.) */
 /* Prior row n at θ into row (n < NP: the prior on θ_n; n == NP: W12 = W21, no rotation
  * about the vertical). Returns 0 when that prior is off. */
 static int prior_row(const struct cal_plane_deck_problem *p, const float *t, int n, float *row)
@@ -238,6 +236,8 @@ static void add_priors(const struct cal_plane_deck_problem *p, const float *t, f
     }
 }
 
+/* The rest of the rows: the dip rows, then the priors. (Two halves so that a solve-job step
+ * holds one.) */
 static void build_rest(const struct cal_plane_deck_problem *p, const float *t, float *tri)
 {
     fold_block(p, t, 1, tri);
