@@ -946,21 +946,16 @@ static void predict_attitude(struct cal_plane_deck_work *w, int index)
     vec3f_t m = vec3f_add(mat3f_mul_vec(&w->winv, b), h);
     float grad[NP];
     cal_plane_deck_heading_gradient(p, t, &rnc, m, w->horiz_fit, grad);
-    /* gradᵀ·cov·grad in the one-go order (j = 0..NP-1 for every i); the packed triangle is
-     * read below the diagonal by symmetry. base[i]: index of (i, i). */
-    int base[NP];
-    base[0] = 0;
-    for (int i = 1; i < NP; i++) {
-        base[i] = base[i - 1] + NP - (i - 1);
-    }
+    /* gradᵀ·cov·grad on the packed upper triangle: the diagonal, and each pair i < j twice. */
     float var = 0.0f;
+    const float *c = w->cov;
     for (int i = 0; i < NP; i++) {
-        for (int j = 0; j < i; j++) {
-            var += grad[i] * w->cov[base[j] + i - j] * grad[j];
+        float row = 0.5f * c[0] * grad[i];
+        for (int j = i + 1; j < NP; j++) {
+            row += c[j - i] * grad[j];
         }
-        for (int j = i; j < NP; j++) {
-            var += grad[i] * w->cov[base[i] + j - i] * grad[j];
-        }
+        var += 2.0f * grad[i] * row;
+        c += NP - i;
     }
     w->ss += fmaxf(var, 0.0f);
     w->count++;
