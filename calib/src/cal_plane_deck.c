@@ -6,6 +6,7 @@
 #include "calib/cal_plane_predict.h"
 #include "calib/cal_plane_turn.h"
 #include "calib/linalg.h"
+#include "calib/trig.h"
 
 #include <math.h>
 #include <string.h>
@@ -282,53 +283,20 @@ static int tri_inverse(const float *tri, float inv[NP][NP])
     return 0;
 }
 
-/* Standard errors from the triangle built at θ into sd[], the covariance into cov (packed
- * upper triangle). cov may share the triangle's memory: the triangle is read (inverted)
- * first. Singular: sd INFINITY, cov 0. */
-static void std_errors_from(const float *tri, float *sd, float *cov)
+/* Standard errors from the triangle built at θ into sd[], and the rotation about the
+ * vertical's, (W12 − W21)/2, returned in deg (its heading effect is itself); with cov, the
+ * covariance too (packed upper triangle). The covariance is R⁻¹R⁻ᵀ, so each is a product
+ * of rows of R⁻¹. cov may share the triangle's memory: the triangle is read (inverted)
+ * first. Singular: sd and the rotation's INFINITY, cov 0. */
+static float std_errors_from(const float *tri, float *sd, float *cov)
 {
     float inv[NP][NP];
     if (tri_inverse(tri, inv) != 0) {
         for (int k = 0; k < NP; k++) {
             sd[k] = INFINITY;
         }
-        memset(cov, 0, sizeof(float) * CAL_DECK_COV);
-        return;
-    }
-    for (int i = 0; i < NP; i++) {
-        float s = 0.0f;
-        for (int k = 0; k < NP; k++) {
-            s += inv[i][k] * inv[i][k];
-        }
-        sd[i] = sqrtf(s);
-        for (int j = i; j < NP; j++) {
-            float c = 0.0f;
-            for (int k = 0; k < NP; k++) {
-                c += inv[i][k] * inv[j][k];
-            }
-            cov[linalg_tri_index(NP, i, j)] = c;
-        }
-    }
-}
-
-/* R_nc = Rz(ψ)·Ry(θ)·Rx(φ) (carrier → NED), angles in rad. */
-static mat3f_t carrier_to_ned(float psi, float th, float ph)
-{
-    float cp = cosf(psi), sp = sinf(psi), ct = cosf(th), st = sinf(th), cf = cosf(ph), sf = sinf(ph);
-    return (mat3f_t){{{cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf},
-                      {sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf},
-                      {-st, ct * sf, ct * cf}}};
-}
-
-/* Data-only standard errors of θ (sd, from the triangle without priors, which is left as
- * it is) and of the rotation about the vertical, (W12 − W21)/2, in deg (its heading effect
- * is itself): the covariance is R⁻¹R⁻ᵀ, so each is the norm of rows of R⁻¹. */
-static float data_only_errors(const float *tri, float *sd)
-{
-    float inv[NP][NP];
-    if (tri_inverse(tri, inv) != 0) {
-        for (int k = 0; k < NP; k++) {
-            sd[k] = INFINITY;
+        if (cov) {
+            memset(cov, 0, sizeof(float) * CAL_DECK_COV);
         }
         return INFINITY;
     }
@@ -341,14 +309,31 @@ static float data_only_errors(const float *tri, float *sd)
         sd[i] = sqrtf(s);
         const float r = 0.5f * (inv[T_W12][i] - inv[T_W21][i]);
         rot_var += r * r;
+        for (int j = i; cov && j < NP; j++) {
+            float c = 0.0f;
+            for (int k = 0; k < NP; k++) {
+                c += inv[i][k] * inv[j][k];
+            }
+            cov[linalg_tri_index(NP, i, j)] = c;
+        }
     }
     return sqrtf(rot_var) * DEG_PER_RAD;
+}
+
+/* R_nc = Rz(ψ)·Ry(θ)·Rx(φ) (carrier → NED), angles in rad. */
+static mat3f_t carrier_to_ned(float psi, float th, float ph)
+{
+    float cp = trig_cosf(psi), sp = trig_sinf(psi), ct = trig_cosf(th), st = trig_sinf(th), cf = trig_cosf(ph),
+          sf = trig_sinf(ph);
+    return (mat3f_t){{{cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf},
+                      {sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf},
+                      {-st, ct * sf, ct * cf}}};
 }
 
 /* Data-only determination: the heading effect of one standard error at the test tilt. */
 static int determined(float std_theta, float effect_ut_per_unit, float horiz_ut)
 {
-    float effect_rad = std_theta * effect_ut_per_unit * sinf(CAL_DECK_EVAL_TILT_DEG * RAD_PER_DEG) / horiz_ut;
+    float effect_rad = std_theta * effect_ut_per_unit * trig_sinf(CAL_DECK_EVAL_TILT_DEG * RAD_PER_DEG) / horiz_ut;
     return isfinite(effect_rad) && effect_rad * DEG_PER_RAD <= CAL_DECK_TERM_MAX_DEG;
 }
 
@@ -639,7 +624,7 @@ static int hold_decision(struct cal_plane_deck_work *w)
     const float horiz0 = w->horiz0;
     float sd[NP];
     fold_block(p, t, 1, w->tri);
-    float rot_sd_deg = data_only_errors(w->tri, sd);
+    float rot_sd_deg = std_errors_from(w->tri, sd, NULL);   /* data only: no priors */
     int hold = 0;
     if (isfinite(rot_sd_deg) && rot_sd_deg <= CAL_DECK_TERM_MAX_DEG && isfinite(sd[T_W12])) {
         info->rotation_fitted = 1;
@@ -895,7 +880,7 @@ __attribute__((noinline)) int cal_plane_deck_predict_begin(struct cal_plane_deck
         build_rest(&w->p, w->t, w->tri);
     }
     float sd[NP];
-    std_errors_from(w->tri, sd, w->cov);   /* cov over the triangle (read first) */
+    (void)std_errors_from(w->tri, sd, w->cov);   /* cov over the triangle (read first) */
     mat3f_t wt;
     vec3f_t h;
     unpack(&w->p, w->t, &wt, &h);
