@@ -114,9 +114,19 @@ static void mag_block(const struct cal_plane_deck_problem *p, const float *t, fl
 }
 
 /* Dip block before T: c, the coefficients of gᵀ·W·(m − h) on [g⊗u, g] (the block T·c is
- * in µT; V centred out): sd·W by rows, then W·(c0 − h). dc (NULL: not wanted): ∂c/∂θ_k
- * in dc[k] (c is linear in each term). */
-static void dip_coeffs(const struct cal_plane_deck_problem *p, const float *t, float *c, float (*dc)[N_DIP])
+ * in µT; V centred out): sd·W by rows, then W·(c0 − h). jac (NULL: not wanted): the
+ * block's Jacobian, T·∂c/∂θ_k in jac[k] (c is linear in each term). */
+/* out += a·(column col of the packed upper triangle r of n columns): its rows 0..col. */
+static void tri_col_axpy(const float *r, int n, int col, float a, float *out)
+{
+    int idx = col;   /* (0, col); (i + 1, col) is n − i − 1 further */
+    for (int i = 0; i <= col; i++) {
+        out[i] += a * r[idx];
+        idx += n - i - 1;
+    }
+}
+
+static void dip_coeffs(const struct cal_plane_deck_problem *p, const float *t, float *c, float (*jac)[N_DIP])
 {
     mat3f_t w;
     vec3f_t h;
@@ -132,19 +142,21 @@ static void dip_coeffs(const struct cal_plane_deck_problem *p, const float *t, f
     c[9] = k.x;
     c[10] = k.y;
     c[11] = k.z;
-    if (!dc) {
+    if (!jac) {
         return;
     }
-    memset(dc, 0, sizeof(float) * NP * N_DIP);
+    /* Each ∂c/∂θ_k has two or three terms, so T·∂c/∂θ_k is a sum of T's columns. */
+    memset(jac, 0, sizeof(float) * NP * N_DIP);
+    const float *r = p->dip->r;
     const float dv[3] = {d.x, d.y, d.z};
     for (int n = 0; n <= T_W33; n++) {
         const int i = W_ROW[n], j = W_COL[n];
-        dc[n][3 * i + j] = sd;
-        dc[n][9 + i] = dv[j];
+        tri_col_axpy(r, N_DIP, 3 * i + j, sd, jac[n]);
+        tri_col_axpy(r, N_DIP, 9 + i, dv[j], jac[n]);
     }
     for (int col = 0; col < 3; col++) {
         for (int a = 0; a < 3; a++) {
-            dc[T_HX + col][9 + a] = -p->s * w.m[a][col];
+            tri_col_axpy(r, N_DIP, 9 + a, -p->s * w.m[a][col], jac[T_HX + col]);
         }
     }
 }
@@ -190,7 +202,7 @@ static void fold_block(const struct cal_plane_deck_problem *p, const float *t, i
         mag_coeffs(p, t, r0, j);
     }
     linalg_tri_mul(r, rows, r0, r0);
-    for (int k = 0; k < NP; k++) {
+    for (int k = 0; !dip && k < NP; k++) {   /* dip_coeffs gives its Jacobian after T */
         linalg_tri_mul(r, rows, j[k], j[k]);
     }
     float row[NCOL];
