@@ -737,6 +737,17 @@ static void debias_guard(struct cal_plane_deck_work *w, int converged)
     debias_refuse(w);
 }
 
+/* 1 when a prior holds a term that is not determined (hold_decision). */
+static int any_held(const struct cal_plane_deck_problem *p)
+{
+    for (int k = 0; k < NP; k++) {
+        if (p->prior_w[k] >= HOLD_WEIGHT) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* After a step of the current run: it goes on, or it ends and the next stage begins.
  * Returns 1 while more calls are needed. */
 static int run_continue(struct cal_plane_deck_work *w, int more)
@@ -756,7 +767,7 @@ static int run_continue(struct cal_plane_deck_work *w, int more)
         debias_guard(w, more == 0);
         /* Kept, with no term held: its last triangle is the prediction's (the same
          * weights and weak priors, one converged step away). */
-        w->tri_ready = w->info->debiased && memcmp(w->p.prior_w, w->weak_w, sizeof w->weak_w) == 0;
+        w->tri_ready = w->info->debiased && !any_held(&w->p);
         w->phase = CAL_DECK_PHASE_FINISH;
         return 0;
     }
