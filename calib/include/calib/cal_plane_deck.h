@@ -21,8 +21,10 @@
  * reported figure then carries it (cal_plane_predict.h).
  * Gauss–Newton from the 2-D solution, each block weighted by its own residual RMS, a weak
  * prior on the vertical terms; every step is a Givens QR of the rows (no normal equations),
- * the Jacobian analytic (R·∂c/∂θ). A run stops when its step was within 0.25 of the
- * parameters' standard errors; a plain run's step that raises the weighted cost is halved.
+ * the Jacobian analytic (R·∂c/∂θ). hz starts from the roll's estimate when the turn gave
+ * one (cal_plane_turn.hz_roll_ut; its prior stays io's). A run stops when its step was
+ * within 0.25 of the parameters' standard errors, or its quadratic rate puts the next one
+ * below 0.05; a plain run's step that raises the weighted cost is halved.
  *
  * Observability: a term is "determined" when the data alone (without the prior) fix it
  * well enough that its error would move the heading at CAL_DECK_EVAL_TILT_DEG of tilt by
@@ -115,7 +117,8 @@ struct cal_deck_info {
  * R·δ = −Qᵀr + R⁻ᵀ·v on the same triangle (one more triangular solve), with the weights,
  * σ² and the dip fixed at the plain solution; its first step is the first-order correction
  * θ + C·v. Held terms stay held. Guard (cal_plane_deck_debias_ok): the run converged within
- * a plain run's 8 iterations — its step fell to 1e-3 of its first step, or below 1e-5
+ * a plain run's 8 iterations — by the plain runs' tests, or a first step below 2.5
+ * standard errors (it leaves ≲ 0.04·s²), or its step fell to 1e-3 of its first, or 1e-5
  * (float32 rounding keeps the steps of a well-determined run wandering at 1e-5..6e-5, so
  * an absolute test alone refused good corrections by chance); a correction the data
  * barely determine contracts too slowly for that — the correction is small, the corrected
