@@ -18,20 +18,26 @@
 #define GN_ITER 8   /* per run, the DEBIAS run's too */
 #define DEBIAS_CONTRACTION 1e-3f   /* converged: the step is this share of the first */
 /* Converged: the step just taken was within this many standard errors (squared: ‖R·δ‖²
- * in the weighted rows' units); the runs contract quadratically near the solution, ~0.3
- * per iteration at worst, so what is left is below 0.1 of a standard error. */
+ * in the weighted rows' units); near the solution the runs contract ~0.3 per iteration at
+ * the slowest, so what is left is below 0.1 of a standard error. */
 #define STEP_SIGMA 0.25f
 #define STEP_SIGMA_SQ (STEP_SIGMA * STEP_SIGMA)
-/* The quadratic tests (gauss_newton_step): the next step predicted below this many
- * standard errors; what a DEBIAS run's first step s leaves, ≤ this × s² (the largest of 60
- * random deck turns, seeds 11 and 19 of tools/prediction_distribution.py: 0.038). */
-#define NEXT_STEP_SIGMA 0.05f
+/* The rate tests (gauss_newton_step): the next step is predicted as s·(s/s_prev), the rate
+ * floored at RATE_FLOOR (the slowest contraction seen near the solution), and the run stops
+ * when that prediction would pass the STEP_SIGMA test. What a DEBIAS run's first step s
+ * leaves is ≤ DEBIAS_QUADRATIC·s² (the largest of 60 random 60 s deck turns, seeds 11 and
+ * 19 of tools/prediction_distribution.py: 0.038). */
+#define RATE_FLOOR 0.35f
 #define DEBIAS_QUADRATIC 0.04f
 /* Step control of the plain runs: at most this many halvings of a step that raises the
- * weighted cost by more than COST_SLACK (its units: one standard error of a step moves it
- * by ~1; float32 rounding of a sum of ~10⁴ leaves ~10⁻³). */
+ * weighted cost by more than the slack (its units: one standard error of a step moves it
+ * by ~1). The cost is ~2 per sample, and the two sums compared (the triangle's residual
+ * column, weighted_cost) round differently by up to ~6e-7 of it (measured to 30 000
+ * samples): the slack is COST_SLACK or COST_SLACK_REL of the cost. After the last halving
+ * the step (1/64 of it) is taken unchecked. */
 #define GN_HALVINGS 6
 #define COST_SLACK 0.01f
+#define COST_SLACK_REL 4e-6f
 /* Weak prior (1 σ) on the vertical couplings and W33, and on hz (units of the scale). */
 #define PRIOR_SIGMA_W 0.1f
 #define PRIOR_SIGMA_HZ 0.5f
@@ -356,10 +362,10 @@ struct points_judgement {
 
 /* The turn through the correction b = W·(m − h), from the moments (no points): the RMS
  * horizontal field H = √(mean |b|² − mean (gᵀb)²), and the mean vertical V = gᵀb. F was
- * fixed from the start's vertical (hz at its prior): a scale only, so *w is rescaled to
- * the 2-D fit's horizontal field horiz0 (as the level path reports it). The residual is
- * the horizontal magnitude's, from the fit's own magnitude and vertical residuals (rm, rd:
- * block_rms): to first order δh = (F·δ|b| − V·δv)/H, and with the correlation ρ = V/F that
+ * fixed from the start's vertical (hz from the roll, or its prior): a scale only, so *w is
+ * rescaled to the 2-D fit's horizontal field horiz0 (as the level path reports it). The
+ * residual is the horizontal magnitude's, from the fit's own magnitude and vertical
+ * residuals (rm, rd: block_rms): to first order δh = (F·δ|b| − V·δv)/H, and with the correlation ρ = V/F that
  * field noise gives the two (δ|b| = b̂·n, δv = ĝ·n),
  *     δh² = (F²·rm² + V²·rd² − 2V²·rm·rd)/H² = rm² + (V/H)²·(rm − rd)²,
  * which is the noise itself for a clean fit and grows with V/H when the two residuals
@@ -590,7 +596,7 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
             for (int k = 0; k < NP; k++) {
                 trial[k] = t[k] + delta[k];
             }
-            if (weighted_cost(p, trial) <= before + COST_SLACK) {
+            if (weighted_cost(p, trial) <= before + fmaxf(COST_SLACK, COST_SLACK_REL * before)) {
                 break;
             }
             for (int k = 0; k < NP; k++) {
@@ -612,14 +618,13 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
      * converged run's steps near 1e-5 (cal_plane_deck.h). */
     int converged = step_sq < STEP_SIGMA_SQ || big < 1e-5f ||
                     (p->debias && big < DEBIAS_CONTRACTION * p->debias_step0);
-    /* Near the solution the runs contract quadratically (next ≈ s²/s_prev): a whole step
-     * whose successor would be below NEXT_STEP_SIGMA is the last. The DEBIAS run's first
-     * step, from the converged plain solution, is the first-order correction; what it
-     * leaves is ≲ DEBIAS_QUADRATIC·s² (measured), so a small one is the last too. A halved
-     * step says nothing of the rate. */
+    /* A whole step whose successor, at the run's own rate (floored), would pass the
+     * STEP_SIGMA test is the last. The DEBIAS run's first step, from the converged plain
+     * solution, is the first-order correction; what it leaves is ≲ DEBIAS_QUADRATIC·s²
+     * (measured), so a small one is the last too. A halved step says nothing of the rate. */
     const float s = sqrtf(step_sq);
     if (!halved) {
-        converged |= p->step_prev > 0.0f && s * s < NEXT_STEP_SIGMA * p->step_prev;
+        converged |= p->step_prev > 0.0f && s * fmaxf(s / p->step_prev, RATE_FLOOR) < STEP_SIGMA;
         converged |= debias_first && DEBIAS_QUADRATIC * step_sq < STEP_SIGMA;
     }
     p->step_prev = halved ? 0.0f : s;
@@ -766,7 +771,7 @@ static int run_continue(struct cal_plane_deck_work *w, int more)
     if (debias) {
         debias_guard(w, more == 0);
         /* Kept, with no term held: its last triangle is the prediction's (the same
-         * weights and weak priors, one converged step away). */
+         * weights and weak priors, at most its last step away: ≤ 2.5 σ). */
         w->tri_ready = w->info->debiased && !any_held(&w->p);
         w->phase = CAL_DECK_PHASE_FINISH;
         return 0;

@@ -23,8 +23,8 @@
  * prior on the vertical terms; every step is a Givens QR of the rows (no normal equations),
  * the Jacobian analytic (R·∂c/∂θ). hz starts from the roll's estimate when the turn gave
  * one (cal_plane_turn.hz_roll_ut; its prior stays io's). A run stops when its step was
- * within 0.25 of the parameters' standard errors, or its quadratic rate puts the next one
- * below 0.05; a plain run's step that raises the weighted cost is halved.
+ * within 0.25 of the parameters' standard errors, or its own rate (floored at 0.35) puts
+ * the next one there; a plain run's step that raises the weighted cost is halved.
  *
  * Observability: a term is "determined" when the data alone (without the prior) fix it
  * well enough that its error would move the heading at CAL_DECK_EVAL_TILT_DEG of tilt by
@@ -145,7 +145,7 @@ struct cal_deck_info {
  * POOR_COVERAGE (gap above max_gap_deg), NUMERICAL, TOO_FEW_POINTS. On failure io keeps
  * its parameters and io->quality.reason is set. A turn with tilt_rms_deg below
  * CAL_DECK_MIN_TILT_RMS_DEG returns CAL_OK with io unchanged and info->used = 0.
- * Stack: the work (800 B on ARM) and one stage's frames; O(iterations · 12²·29). */
+ * Stack: the work (816 B on ARM) and one stage's frames; O(iterations · 12²·29). */
 enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const struct cal_rotation_acc *dip,
                                       const struct cal_plane_turn *turn, int hz_prior_known,
                                       float tilt_rms_deg, float tilt_max_deg, float max_residual_pct,
