@@ -81,21 +81,30 @@ def deck_scenario(case, tmp):
     return path
 
 
+def deck_case_scenario(case, tmp):
+    """A PLANE_DECK case's scenario: roll and pitch frequencies from the case's own seed (the
+    space modes' draws stay as they were)."""
+    r = random.Random(int(case["seed"]))
+    return deck_scenario(dict(case, deck=f"10 {r.uniform(0.1, 0.2):.3f} 6 {r.uniform(0.1, 0.2):.3f}"), tmp)
+
+
+def replay_command(sim, gen, scn, session, keep, case):
+    """replay_case.py for one case (its iron, field, noise and seed), files kept in keep."""
+    cmd = [sys.executable, os.path.join(HERE, "..", "tests", "replay", "replay_case.py"), "--sim", sim,
+           "--gen", gen, "--scenario", scn, "--session", session, "--keep", keep]
+    for k in ("hard_iron", "soft_iron", "field", "noise", "seed"):
+        cmd += ["--set", f"{k}={case[k]}"]
+    return cmd
+
+
 def run_case(a, case, tmp):
     name, session, first = MODES[a.mode]
     scn = os.path.join(a.scenarios, name)
     if a.mode == "PLANE_DECK":
-        # Roll and pitch frequencies from the case's own seed (the space modes' draws stay
-        # as they were).
-        r = random.Random(int(case["seed"]))
-        case = dict(case, deck=f"10 {r.uniform(0.1, 0.2):.3f} 6 {r.uniform(0.1, 0.2):.3f}")
-        scn = deck_scenario(case, tmp)
+        scn = deck_case_scenario(case, tmp)
     if a.ref:
         session += ":OK:ref"
-    cmd = [sys.executable, os.path.join(HERE, "..", "tests", "replay", "replay_case.py"), "--sim", a.sim,
-           "--gen", a.gen, "--scenario", scn, "--session", session, "--keep", tmp]
-    for k in ("hard_iron", "soft_iron", "field", "noise", "seed"):
-        cmd += ["--set", f"{k}={case[k]}"]
+    cmd = replay_command(a.sim, a.gen, scn, session, tmp, case)
     for c in a.cmd or []:
         cmd += ["--cmd", c]
     r = subprocess.run(cmd, capture_output=True, text=True)

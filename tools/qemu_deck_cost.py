@@ -20,15 +20,10 @@ import prediction_distribution as pd  # noqa: E402
 
 def solve_cost(a, case, tmp):
     """(result line, steps, instructions in all) of one case, or None when it did not run."""
-    r = random.Random(int(case["seed"]))
-    case = dict(case, deck=f"10 {r.uniform(0.1, 0.2):.3f} 6 {r.uniform(0.1, 0.2):.3f}")
-    scn = pd.deck_scenario(case, tmp)
     keep = os.path.join(tmp, "keep")
-    cmd = [sys.executable, os.path.join(HERE, "..", "tests", "replay", "replay_case.py"), "--sim", a.sim,
-           "--gen", a.gen, "--scenario", scn, "--session", "PLANE_CIRCLE:0:2", "--keep", keep]
-    for k in ("hard_iron", "soft_iron", "field", "noise", "seed"):
-        cmd += ["--set", f"{k}={case[k]}"]
-    subprocess.run(cmd, capture_output=True, text=True)
+    scn = pd.deck_case_scenario(case, tmp)
+    subprocess.run(pd.replay_command(a.sim, a.gen, scn, "PLANE_CIRCLE:0:2", keep, case), capture_output=True,
+                   text=True)
     log, script = os.path.join(keep, "log.csv"), os.path.join(keep, "script.txt")
     if not os.path.exists(log):
         return None
