@@ -22,13 +22,10 @@
  * the slowest, so what is left is below 0.1 of a standard error. */
 #define STEP_SIGMA 0.25f
 #define STEP_SIGMA_SQ (STEP_SIGMA * STEP_SIGMA)
-/* The rate tests (gauss_newton_step): the next step is predicted as s·(s/s_prev), the rate
- * floored at RATE_FLOOR (the slowest contraction seen near the solution), and the run stops
- * when that prediction would pass the STEP_SIGMA test. What a DEBIAS run's first step s
- * leaves is ≤ DEBIAS_QUADRATIC·s² (the largest of 60 random 60 s deck turns, seeds 11 and
- * 19 of tools/prediction_distribution.py: 0.038). */
-#define RATE_FLOOR 0.35f
-#define DEBIAS_QUADRATIC 0.04f
+/* Below this step (squared, standard errors) a run also asks whether the step was its last
+ * (next_step_sigma): near the solution the runs contract quadratically, 3–8 σ → 0.01–0.07 σ
+ * on random deck turns, so the next iteration's fold would only confirm. */
+#define CHECK_SIGMA_SQ (10.0f * 10.0f)
 /* Step control of the plain runs: at most this many halvings of a step that raises the
  * weighted cost by more than the slack (its units: one standard error of a step moves it
  * by ~1). The cost is ~2 per sample, and the two sums compared (the triangle's residual
@@ -526,6 +523,80 @@ static void debias_noise(struct cal_plane_deck_problem *p, const float *t)
     p->debias = 1;
 }
 
+/* Rᵀ·y = b in place, R the leading NP×NP triangle of tri (a zero pivot gives 0). */
+static void tri_solve_transposed(const float *tri, float *b)
+{
+    for (int i = 0; i < NP; i++) {
+        for (int k = 0; k < i; k++) {
+            b[i] -= tri[linalg_tri_index(NCOL, k, i)] * b[k];
+        }
+        const float d = tri[linalg_tri_index(NCOL, i, i)];
+        b[i] = (fabsf(d) > 1e-20f) ? b[i] / d : 0.0f;
+    }
+}
+
+/* g −= w²·Jᵀ·r for one block (0: magnitude, 1: dip) at θ: the magnitude block's Jacobian is
+ * R_e·∂v, so Jᵀr = ∂vᵀ·(R_eᵀ·r) (two triangle products, not twelve); the dip block's comes
+ * after T from dip_coeffs. */
+static void block_gradient(const struct cal_plane_deck_problem *p, const float *t, int dip, float *g)
+{
+    const int rows = dip ? N_DIP : N_MAG;
+    const float *r = dip ? p->dip->r : p->mag->r;
+    const float w2 = dip ? p->wd * p->wd : p->wm * p->wm;
+    float c[N_DIP], j[NP][N_DIP], u[N_DIP] = {0};
+    if (dip) {
+        dip_coeffs(p, t, c, j);
+    } else {
+        mag_coeffs(p, t, c, j);
+    }
+    linalg_tri_mul(r, rows, c, c);   /* the block's residual */
+    if (dip) {
+        memcpy(u, c, sizeof u);
+    } else {
+        const float *ri = r;   /* u = Rᵀ·c, row by row through the packed triangle */
+        for (int i = 0; i < rows; i++) {
+            for (int k = i; k < rows; k++) {
+                u[k] += ri[k - i] * c[i];
+            }
+            ri += rows - i;
+        }
+    }
+    for (int k = 0; k < NP; k++) {
+        float s = 0.0f;
+        for (int i = 0; i < rows; i++) {
+            s += j[k][i] * u[i];
+        }
+        g[k] -= w2 * s;
+    }
+}
+
+/* The size (standard errors) of the step the next iteration would take from θ, ‖R⁻ᵀ·(v −
+ * Jᵀr)‖, with R the triangle of the step just taken (the Gauss–Newton matrix one step old,
+ * the current weights) and the gradient at θ: the rows' Jacobian and residual without
+ * their Givens fold. */
+static float next_step_sigma(const struct cal_plane_deck_problem *p, const float *t, const float *tri)
+{
+    float g[NP] = {0}, row[NCOL];
+    block_gradient(p, t, 0, g);
+    block_gradient(p, t, 1, g);
+    for (int n = 0; n <= NP; n++) {
+        if (prior_row(p, t, n, row)) {
+            for (int k = 0; k < NP; k++) {
+                g[k] -= row[k] * row[NP];
+            }
+        }
+    }
+    if (p->debias) {
+        float v[NP];
+        noise_gradient(p, t, v);
+        for (int k = 0; k < NP; k++) {
+            g[k] += v[k];
+        }
+    }
+    tri_solve_transposed(tri, g);
+    return sqrtf(sumsq(g, NP));
+}
+
 /* One Gauss–Newton iteration with the current priors (the loop body of the one-go run),
  * in two halves: the weights and the magnitude rows, then the dip and prior rows and the
  * step. The second returns 1 when the run goes on, 0 when it converged, -1 on a
@@ -559,13 +630,7 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
     float y[NP] = {0};
     if (p->debias) {
         noise_gradient(p, t, y);
-        for (int i = 0; i < NP; i++) {
-            for (int k = 0; k < i; k++) {
-                y[i] -= tri[linalg_tri_index(NCOL, k, i)] * y[k];
-            }
-            const float d = tri[linalg_tri_index(NCOL, i, i)];
-            y[i] = (fabsf(d) > 1e-20f) ? y[i] / d : 0.0f;
-        }
+        tri_solve_transposed(tri, y);
     }
     float delta[NP] = {0};
     float big = 0.0f, step_sq = 0.0f;
@@ -608,8 +673,7 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
     for (int k = 0; k < NP; k++) {
         t[k] += delta[k];
     }
-    const int debias_first = p->debias && !(p->debias_step0 > 0.0f);
-    if (debias_first) {
+    if (p->debias && !(p->debias_step0 > 0.0f)) {
         p->debias_step0 = big;
     }
     /* Converged: the step is a small share of the parameters' own standard errors (‖R·δ‖,
@@ -618,16 +682,11 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
      * converged run's steps near 1e-5 (cal_plane_deck.h). */
     int converged = step_sq < STEP_SIGMA_SQ || big < 1e-5f ||
                     (p->debias && big < DEBIAS_CONTRACTION * p->debias_step0);
-    /* A whole step whose successor, at the run's own rate (floored), would pass the
-     * STEP_SIGMA test is the last. The DEBIAS run's first step, from the converged plain
-     * solution, is the first-order correction; what it leaves is ≲ DEBIAS_QUADRATIC·s²
-     * (measured), so a small one is the last too. A halved step says nothing of the rate. */
-    const float s = sqrtf(step_sq);
-    if (!halved) {
-        converged |= p->step_prev > 0.0f && s * fmaxf(s / p->step_prev, RATE_FLOOR) < STEP_SIGMA;
-        converged |= debias_first && DEBIAS_QUADRATIC * step_sq < STEP_SIGMA;
+    /* A whole step of a few standard errors may have been the last: the step the next
+     * iteration would take, measured without its fold, says so. */
+    if (!converged && !halved && step_sq < CHECK_SIGMA_SQ) {
+        converged = next_step_sigma(p, t, tri) < STEP_SIGMA;
     }
-    p->step_prev = halved ? 0.0f : s;
     return converged ? 0 : 1;
 }
 
@@ -767,7 +826,6 @@ static int run_continue(struct cal_plane_deck_work *w, int more)
         return 1;
     }
     w->it = 0;
-    w->p.step_prev = 0.0f;   /* the next run has its own rate */
     if (debias) {
         debias_guard(w, more == 0);
         /* Kept, with no term held: its last triangle is the prediction's (the same

@@ -23,8 +23,9 @@
  * prior on the vertical terms; every step is a Givens QR of the rows (no normal equations),
  * the Jacobian analytic (R·∂c/∂θ). hz starts from the roll's estimate when the turn gave
  * one (cal_plane_turn.hz_roll_ut; its prior stays io's). A run stops when its step was
- * within 0.25 of the parameters' standard errors, or its own rate (floored at 0.35) puts
- * the next one there; a plain run's step that raises the weighted cost is halved.
+ * within 0.25 of the parameters' standard errors, or the next one would be (measured from
+ * the gradient at θ and the step's own triangle, without a fold); a plain run's step that
+ * raises the weighted cost is halved.
  *
  * Observability: a term is "determined" when the data alone (without the prior) fix it
  * well enough that its error would move the heading at CAL_DECK_EVAL_TILT_DEG of tilt by
@@ -117,8 +118,8 @@ struct cal_deck_info {
  * R·δ = −Qᵀr + R⁻ᵀ·v on the same triangle (one more triangular solve), with the weights,
  * σ² and the dip fixed at the plain solution; its first step is the first-order correction
  * θ + C·v. Held terms stay held. Guard (cal_plane_deck_debias_ok): the run converged within
- * a plain run's 8 iterations — by the plain runs' tests, or a first step below 2.5
- * standard errors (it leaves ≲ 0.04·s²), or its step fell to 1e-3 of its first, or 1e-5
+ * a plain run's 8 iterations — by the plain runs' tests, or its step fell to 1e-3 of its
+ * first, or below 1e-5
  * (float32 rounding keeps the steps of a well-determined run wandering at 1e-5..6e-5, so
  * an absolute test alone refused good corrections by chance); a correction the data
  * barely determine contracts too slowly for that — the correction is small, the corrected
@@ -184,8 +185,6 @@ struct cal_plane_deck_problem {
                               * weights still to be taken, 1: fixed) */
     float debias_step0;      /* the DEBIAS run's first step (largest |δ|): its convergence
                               * is judged against it */
-    float step_prev;         /* the run's last whole step in standard errors (‖R·δ‖); 0:
-                              * none, or it was halved */
 };
 
 enum cal_deck_phase {
