@@ -19,12 +19,14 @@
 #define DEBIAS_CONTRACTION 1e-3f   /* converged: the step is this share of the first */
 /* Converged: the step just taken was within this many standard errors (squared: ‖R·δ‖²
  * in the weighted rows' units); near the solution the runs contract ~0.3 per iteration at
- * the slowest, so what is left is below 0.1 of a standard error. */
+ * the slowest, so what is left is below 0.1 of a standard error (and when the measured
+ * next step is taken, ~0.3 of that). */
 #define STEP_SIGMA 0.25f
 #define STEP_SIGMA_SQ (STEP_SIGMA * STEP_SIGMA)
 /* Below this step (squared, standard errors) a run also asks whether the step was its last
- * (next_step_sigma): near the solution the runs contract quadratically, 3–8 σ → 0.01–0.07 σ
- * on random deck turns, so the next iteration's fold would only confirm. */
+ * (next_step_sigma): when the next step would pass the STEP_SIGMA test, that step is taken
+ * from the measurement and the run ends, without the fold that would only confirm it
+ * (DEBIAS contracts 3–8 σ → 0.01–0.07 σ; plain runs, reweighted each iteration, ~0.3). */
 #define CHECK_SIGMA_SQ (10.0f * 10.0f)
 /* Step control of the plain runs: at most this many halvings of a step that raises the
  * weighted cost by more than the slack (its units: one standard error of a step moves it
@@ -535,6 +537,18 @@ static void tri_solve_transposed(const float *tri, float *b)
     }
 }
 
+/* R·x = b in place, R the leading NP×NP triangle of tri (a zero pivot gives 0). */
+static void tri_back_substitute(const float *tri, float *b)
+{
+    for (int i = NP - 1; i >= 0; i--) {
+        for (int k = i + 1; k < NP; k++) {
+            b[i] -= tri[linalg_tri_index(NCOL, i, k)] * b[k];
+        }
+        const float d = tri[linalg_tri_index(NCOL, i, i)];
+        b[i] = (fabsf(d) > 1e-20f) ? b[i] / d : 0.0f;
+    }
+}
+
 /* g −= w²·Jᵀ·r for one block (0: magnitude, 1: dip) at θ: the magnitude block's Jacobian is
  * R_e·∂v, so Jᵀr = ∂vᵀ·(R_eᵀ·r) (two triangle products, not twelve); the dip block's comes
  * after T from dip_coeffs. */
@@ -542,7 +556,6 @@ static void block_gradient(const struct cal_plane_deck_problem *p, const float *
 {
     const int rows = dip ? N_DIP : N_MAG;
     const float *r = dip ? p->dip->r : p->mag->r;
-    const float w2 = dip ? p->wd * p->wd : p->wm * p->wm;
     float c[N_DIP], j[NP][N_DIP], u[N_DIP] = {0};
     if (dip) {
         dip_coeffs(p, t, c, j);
@@ -550,6 +563,14 @@ static void block_gradient(const struct cal_plane_deck_problem *p, const float *
         mag_coeffs(p, t, c, j);
     }
     linalg_tri_mul(r, rows, c, c);   /* the block's residual */
+    /* The weight the next iteration gives the block: a plain run's is taken at θ again
+     * (as block_rms does), DEBIAS keeps its own. */
+    float w2 = dip ? p->wd * p->wd : p->wm * p->wm;
+    if (!p->debias) {
+        const float n = dip ? (float)(p->dip->h.count > 1 ? p->dip->h.count - 1 : 1) : (float)p->mag->count;
+        const float rms = fmaxf(sqrtf(sumsq(c, rows) / n), SIGMA_FLOOR_UT);
+        w2 = 1.0f / (rms * rms);
+    }
     if (dip) {
         memcpy(u, c, sizeof u);
     } else {
@@ -570,13 +591,14 @@ static void block_gradient(const struct cal_plane_deck_problem *p, const float *
     }
 }
 
-/* The size (standard errors) of the step the next iteration would take from θ, ‖R⁻ᵀ·(v −
- * Jᵀr)‖, with R the triangle of the step just taken (the Gauss–Newton matrix one step old,
- * the current weights) and the gradient at θ: the rows' Jacobian and residual without
- * their Givens fold. */
-static float next_step_sigma(const struct cal_plane_deck_problem *p, const float *t, const float *tri)
+/* The size (standard errors) of the step the next iteration would take from θ, ‖q‖ with
+ * q = R⁻ᵀ·(v − Jᵀr) (so R·δ = q), R the triangle of the step just taken (the Gauss–Newton
+ * matrix one step old) and the gradient at θ with the weights the next iteration would
+ * take: the rows' Jacobian and residual without their Givens fold. q into g. */
+static float next_step_sigma(const struct cal_plane_deck_problem *p, const float *t, const float *tri, float *g)
 {
-    float g[NP] = {0}, row[NCOL];
+    float row[NCOL];
+    memset(g, 0, sizeof(float) * NP);
     block_gradient(p, t, 0, g);
     block_gradient(p, t, 1, g);
     for (int n = 0; n <= NP; n++) {
@@ -683,9 +705,16 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
     int converged = step_sq < STEP_SIGMA_SQ || big < 1e-5f ||
                     (p->debias && big < DEBIAS_CONTRACTION * p->debias_step0);
     /* A whole step of a few standard errors may have been the last: the step the next
-     * iteration would take, measured without its fold, says so. */
+     * iteration would take, measured without its fold, says so (and is taken). */
     if (!converged && !halved && step_sq < CHECK_SIGMA_SQ) {
-        converged = next_step_sigma(p, t, tri) < STEP_SIGMA;
+        float q[NP];
+        converged = next_step_sigma(p, t, tri, q) < STEP_SIGMA;
+        if (converged) {
+            tri_back_substitute(tri, q);   /* and that step is taken */
+            for (int k = 0; k < NP; k++) {
+                t[k] += q[k];
+            }
+        }
     }
     return converged ? 0 : 1;
 }
@@ -829,7 +858,7 @@ static int run_continue(struct cal_plane_deck_work *w, int more)
     if (debias) {
         debias_guard(w, more == 0);
         /* Kept, with no term held: its last triangle is the prediction's (the same
-         * weights and weak priors, at most its last step away: ≤ 2.5 σ). */
+         * weights and weak priors, at most its last steps away: ≤ 10 σ). */
         w->tri_ready = w->info->debiased && !any_held(&w->p);
         w->phase = CAL_DECK_PHASE_FINISH;
         return 0;

@@ -23,9 +23,10 @@
  * prior on the vertical terms; every step is a Givens QR of the rows (no normal equations),
  * the Jacobian analytic (R·∂c/∂θ). hz starts from the roll's estimate when the turn gave
  * one (cal_plane_turn.hz_roll_ut; its prior stays io's). A run stops when its step was
- * within 0.25 of the parameters' standard errors, or the next one would be (measured from
- * the gradient at θ and the step's own triangle, without a fold); a plain run's step that
- * raises the weighted cost is halved.
+ * within 0.25 of the parameters' standard errors, or, after a step under 10 σ, the next
+ * one would be (measured from the gradient at θ, with the weights the next iteration would
+ * take, and the step's own triangle, without a fold; that step is then taken); a plain
+ * run's step that raises the weighted cost is halved.
  *
  * Observability: a term is "determined" when the data alone (without the prior) fix it
  * well enough that its error would move the heading at CAL_DECK_EVAL_TILT_DEG of tilt by
@@ -146,7 +147,7 @@ struct cal_deck_info {
  * POOR_COVERAGE (gap above max_gap_deg), NUMERICAL, TOO_FEW_POINTS. On failure io keeps
  * its parameters and io->quality.reason is set. A turn with tilt_rms_deg below
  * CAL_DECK_MIN_TILT_RMS_DEG returns CAL_OK with io unchanged and info->used = 0.
- * Stack: the work (816 B on ARM) and one stage's frames; O(iterations · 12²·29). */
+ * Stack: the work (812 B on ARM) and one stage's frames; O(iterations · 12²·29). */
 enum cal_reason cal_plane_deck_refine(const struct ellipsoid_acc *mag, const struct cal_rotation_acc *dip,
                                       const struct cal_plane_turn *turn, int hz_prior_known,
                                       float tilt_rms_deg, float tilt_max_deg, float max_residual_pct,
