@@ -654,22 +654,22 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
         noise_gradient(p, t, y);
         tri_solve_transposed(tri, y);
     }
-    float delta[NP] = {0};
-    float big = 0.0f, step_sq = 0.0f;
-    int halved = 0;
+    /* R·δ = y − z (z: the residual column); ‖R·δ‖ is the step in standard errors. */
+    float delta[NP];
+    float step_sq = 0.0f;
     for (int i = NP - 1; i >= 0; i--) {
-        float s = y[i] - tri[linalg_tri_index(NCOL, i, NP)];
-        step_sq += s * s;   /* R·δ: the step in standard errors */
-        for (int k = i + 1; k < NP; k++) {
-            s -= tri[linalg_tri_index(NCOL, i, k)] * delta[k];
-        }
-        float d = tri[linalg_tri_index(NCOL, i, i)];
-        delta[i] = (fabsf(d) > 1e-20f) ? s / d : 0.0f;
+        delta[i] = y[i] - tri[linalg_tri_index(NCOL, i, NP)];
+        step_sq += delta[i] * delta[i];
+    }
+    tri_back_substitute(tri, delta);
+    float big = 0.0f;
+    for (int i = NP - 1; i >= 0; i--) {
         if (!isfinite(delta[i])) {
             return -1;
         }
         big = fmaxf(big, fabsf(delta[i]));
     }
+    int halved = 0;
     if (!p->debias) {
         /* A step that raises the cost (a turn the data barely determine: the quadric's
          * curvature takes Gauss–Newton far off) is halved until it does not. The cost at θ
