@@ -182,14 +182,22 @@ static float sumsq(const float *v, int n)
     return s;
 }
 
+/* A block's RMS per sample (µT) from its residual rows res (0: magnitude, 1: dip; the dip
+ * rows are centred, one degree of freedom fewer). */
+static float block_rms_of(const struct cal_plane_deck_problem *p, int dip, const float *res)
+{
+    const float n = dip ? (float)(p->dip->h.count > 1 ? p->dip->h.count - 1 : 1) : (float)p->mag->count;
+    return sqrtf(sumsq(res, dip ? N_DIP : N_MAG) / n);
+}
+
 /* Block RMS per sample (µT) at θ. */
 static void block_rms(const struct cal_plane_deck_problem *p, const float *t, float *rms_mag, float *rms_dip)
 {
     float rm[N_MAG], rd[N_DIP];
     mag_block(p, t, rm);
     dip_block(p, t, rd);
-    *rms_mag = sqrtf(sumsq(rm, N_MAG) / (float)p->mag->count);
-    *rms_dip = sqrtf(sumsq(rd, N_DIP) / (float)(p->dip->h.count > 1 ? p->dip->h.count - 1 : 1));
+    *rms_mag = block_rms_of(p, 0, rm);
+    *rms_dip = block_rms_of(p, 1, rd);
 }
 
 /* One block's rows (0: magnitude, 1: dip) at θ, weighted, folded into tri: the block is
@@ -567,8 +575,7 @@ static void block_gradient(const struct cal_plane_deck_problem *p, const float *
      * (as block_rms does), DEBIAS keeps its own. */
     float w2 = dip ? p->wd * p->wd : p->wm * p->wm;
     if (!p->debias) {
-        const float n = dip ? (float)(p->dip->h.count > 1 ? p->dip->h.count - 1 : 1) : (float)p->mag->count;
-        const float rms = fmaxf(sqrtf(sumsq(c, rows) / n), SIGMA_FLOOR_UT);
+        const float rms = fmaxf(block_rms_of(p, dip, c), SIGMA_FLOOR_UT);
         w2 = 1.0f / (rms * rms);
     }
     if (dip) {
