@@ -118,9 +118,6 @@ static void mag_block(const struct cal_plane_deck_problem *p, const float *t, fl
     linalg_tri_mul(p->mag->r, N_MAG, v, out);
 }
 
-/* Dip block before T: c, the coefficients of gᵀ·W·(m − h) on [g⊗u, g] (the block T·c is
- * in µT; V centred out): sd·W by rows, then W·(c0 − h). jac (NULL: not wanted): the
- * block's Jacobian, T·∂c/∂θ_k in jac[k] (c is linear in each term). */
 /* out += a·(column col of the packed upper triangle r of n columns): its rows 0..col. */
 static void tri_col_axpy(const float *r, int n, int col, float a, float *out)
 {
@@ -131,6 +128,9 @@ static void tri_col_axpy(const float *r, int n, int col, float a, float *out)
     }
 }
 
+/* Dip block before T: c, the coefficients of gᵀ·W·(m − h) on [g⊗u, g] (the block T·c is
+ * in µT; V centred out): sd·W by rows, then W·(c0 − h). jac (NULL: not wanted): the
+ * block's Jacobian, T·∂c/∂θ_k in jac[k] (c is linear in each term). */
 static void dip_coeffs(const struct cal_plane_deck_problem *p, const float *t, float *c, float (*jac)[N_DIP])
 {
     mat3f_t w;
@@ -422,9 +422,9 @@ static int start(struct cal_plane_deck_work *w)
     /* hz from the roll when the turn gave one (a vertical hard iron of the field's size
      * otherwise costs Gauss–Newton several halved steps); the prior stays io's. */
     const float hz_start = (w->turn.hz_roll_ut != 0.0f) ? w->turn.hz_roll_ut : io->hard_iron_ut.z;
-    const vec3f_t h_start = vec3f(io->hard_iron_ut.x, io->hard_iron_ut.y, hz_start);
+    const vec3f_t h_start_carrier_ut = vec3f(io->hard_iron_ut.x, io->hard_iron_ut.y, hz_start);
     /* The mean levelled vertical of m − h over the turn: Σ gᵀm/n − ḡᵀh (cal_plane_turn.h). */
-    const float vz = w->turn.mean_vert_ut - vec3f_dot(w->turn.mean_down_carrier, h_start);
+    const float vz = w->turn.mean_vert_ut - vec3f_dot(w->turn.mean_down_carrier, h_start_carrier_ut);
     w->horiz0 = horiz0;
     struct cal_plane_deck_problem *p = &w->p;
     p->field_ut = sqrtf(horiz0 * horiz0 + vz * vz);
@@ -436,7 +436,7 @@ static int start(struct cal_plane_deck_work *w)
     const mat3f_t *w0 = &io->soft_w;
     const float w12 = 0.5f * (w0->m[0][1] + w0->m[1][0]);
     const float t0[NP] = {w0->m[0][0], w12, w12, w0->m[1][1], 0.0f, 0.0f, 0.0f, 0.0f, 1.0f,
-                          h_start.x / p->s, h_start.y / p->s, h_start.z / p->s};
+                          h_start_carrier_ut.x / p->s, h_start_carrier_ut.y / p->s, h_start_carrier_ut.z / p->s};
     memcpy(w->t, t0, sizeof w->t);
     for (int k = T_W13; k <= T_W33; k++) {
         p->prior[k] = (k == T_W33) ? 1.0f : 0.0f;
@@ -1017,7 +1017,8 @@ __attribute__((noinline)) int cal_plane_deck_predict_begin(struct cal_plane_deck
 }
 
 void cal_plane_deck_heading_gradient(const struct cal_plane_deck_problem *p, const float *theta,
-                                     const mat3f_t *c_carrier_to_ned, vec3f_t mag_ut, float horiz_ut, float *grad)
+                                     const mat3f_t *c_carrier_to_ned, vec3f_t mag_carrier_ut, float horiz_ut,
+                                     float *grad)
 {
     mat3f_t w;
     vec3f_t h;
@@ -1027,7 +1028,7 @@ void cal_plane_deck_heading_gradient(const struct cal_plane_deck_problem *p, con
     const float k = -DEG_PER_RAD / horiz_ut;
     const float c[3] = {k * c_carrier_to_ned->m[1][0], k * c_carrier_to_ned->m[1][1],
                         k * c_carrier_to_ned->m[1][2]};
-    const vec3f_t d = vec3f_sub(mag_ut, h);
+    const vec3f_t d = vec3f_sub(mag_carrier_ut, h);
     const float dv[3] = {d.x, d.y, d.z};
     /* δb = δW·(m − h) − W·δh. */
     for (int n = 0; n <= T_W33; n++) {
@@ -1070,11 +1071,11 @@ static void predict_attitude(struct cal_plane_deck_work *w, int index)
      * θ turns m into b, north in NED; the other solution's field, in NED, points the
      * heading difference west of north (the attitude is the test attitude's). */
     mat3f_t w_ref;
-    vec3f_t h_ref;
-    unpack(p, w->t_ref, &w_ref, &h_ref);
-    const vec3f_t b_ref = mat3f_mul_vec(&w_ref, vec3f_sub(m, h_ref));
-    const vec3f_t n_ref = mat3f_mul_vec(&rnc, b_ref);
-    const float shift = fabsf(atan2f(n_ref.y, n_ref.x)) * DEG_PER_RAD;
+    vec3f_t h_ref_carrier_ut;
+    unpack(p, w->t_ref, &w_ref, &h_ref_carrier_ut);
+    const vec3f_t b_ref_carrier_ut = mat3f_mul_vec(&w_ref, vec3f_sub(m, h_ref_carrier_ut));
+    const vec3f_t b_ref_ned_ut = mat3f_mul_vec(&rnc, b_ref_carrier_ut);
+    const float shift = fabsf(atan2f(b_ref_ned_ut.y, b_ref_ned_ut.x)) * DEG_PER_RAD;
     if (isfinite(shift)) {
         w->shift_max_deg = fmaxf(w->shift_max_deg, shift);
     }

@@ -262,10 +262,11 @@ enum cal_reason cal_plane_deck_end(struct cal_plane_deck_work *w);
 
 /* The heading's gradient ∂ψ/∂θ (deg per unit of θ; θ = W11, W12, W21, W22, W13, W23, W31,
  * W32, W33, h/s) at a test attitude: carrier → NED rotation c_carrier_to_ned, the reading
- * mag_ut (carrier frame) whose corrected field W·(m − h) has the horizontal magnitude
- * horiz_ut and points north. Analytic: the prediction's 36 attitudes need it 36 times. */
+ * mag_carrier_ut whose corrected field W·(m − h) has the horizontal magnitude horiz_ut and
+ * points north. Analytic: the prediction's 36 attitudes need it 36 times. */
 void cal_plane_deck_heading_gradient(const struct cal_plane_deck_problem *p, const float *theta,
-                                     const mat3f_t *c_carrier_to_ned, vec3f_t mag_ut, float horiz_ut, float *grad);
+                                     const mat3f_t *c_carrier_to_ned, vec3f_t mag_carrier_ut, float horiz_ut,
+                                     float *grad);
 
 /* The guard of the noise-bias correction (above): 1 when the corrected W, h (carrier frame,
  * µT) may replace the plain least-squares ones: the correction run converged, it is small
