@@ -5,12 +5,12 @@
 
 void linalg_qr_add_row(float *r_packed, int n, float *row)
 {
-    for (int i = 0; i < n; i++) {
+    float *ri = r_packed;   /* row i of R from its diagonal: n − i floats */
+    for (int i = 0; i < n; ri += n - i, i++) {
         float x = row[i];
         if (x == 0.0f) {
             continue;
         }
-        float *ri = &r_packed[linalg_tri_index(n, i, i)];
         float d = ri[0];
         /* sqrtf (one instruction on the FPU) where the squares are safe, which is every
          * row the calibrations fold; hypotf, a library call, only for extreme rows. */
