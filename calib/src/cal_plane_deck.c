@@ -291,8 +291,13 @@ static float weighted_cost(const struct cal_plane_deck_problem *p, const float *
 static int tri_inverse(const float *tri, float inv[NP][NP])
 {
     memset(inv, 0, sizeof(float) * NP * NP);
+    const float *row[NP];   /* row i of the triangle from its diagonal */
+    row[0] = tri;
+    for (int i = 1; i < NP; i++) {
+        row[i] = row[i - 1] + (NCOL - (i - 1));
+    }
     for (int j = NP - 1; j >= 0; j--) {
-        float d = tri[linalg_tri_index(NCOL, j, j)];
+        float d = row[j][0];
         if (!(fabsf(d) > 1e-20f)) {
             return -1;
         }
@@ -300,9 +305,9 @@ static int tri_inverse(const float *tri, float inv[NP][NP])
         for (int i = j - 1; i >= 0; i--) {
             float s = 0.0f;
             for (int k = i + 1; k <= j; k++) {
-                s += tri[linalg_tri_index(NCOL, i, k)] * inv[k][j];
+                s += row[i][k - i] * inv[k][j];
             }
-            inv[i][j] = -s / tri[linalg_tri_index(NCOL, i, i)];
+            inv[i][j] = -s / row[i][0];
         }
     }
     return 0;
@@ -326,6 +331,7 @@ static float std_errors_from(const float *tri, float *sd, float *cov)
         return INFINITY;
     }
     float rot_var = 0.0f;
+    float *cij = cov;   /* (i, j) of the packed covariance, walked in order */
     for (int i = 0; i < NP; i++) {
         float s = 0.0f;
         for (int k = 0; k < NP; k++) {
@@ -339,7 +345,7 @@ static float std_errors_from(const float *tri, float *sd, float *cov)
             for (int k = 0; k < NP; k++) {
                 c += inv[i][k] * inv[j][k];
             }
-            cov[linalg_tri_index(NP, i, j)] = c;
+            *cij++ = c;
         }
     }
     return sqrtf(rot_var) * DEG_PER_RAD;
@@ -536,11 +542,13 @@ static void debias_noise(struct cal_plane_deck_problem *p, const float *t)
 /* Rᵀ·y = b in place, R the leading NP×NP triangle of tri (a zero pivot gives 0). */
 static void tri_solve_transposed(const float *tri, float *b)
 {
-    for (int i = 0; i < NP; i++) {
-        for (int k = 0; k < i; k++) {
-            b[i] -= tri[linalg_tri_index(NCOL, k, i)] * b[k];
+    const float *ri = tri;   /* row i from its diagonal */
+    for (int i = 0; i < NP; ri += NCOL - i, i++) {
+        const float *rk = tri;   /* column i down rows k < i: (k, i) is i − k past (k, k) */
+        for (int k = 0; k < i; rk += NCOL - k, k++) {
+            b[i] -= rk[i - k] * b[k];
         }
-        const float d = tri[linalg_tri_index(NCOL, i, i)];
+        const float d = ri[0];
         b[i] = (fabsf(d) > 1e-20f) ? b[i] / d : 0.0f;
     }
 }
@@ -548,11 +556,15 @@ static void tri_solve_transposed(const float *tri, float *b)
 /* R·x = b in place, R the leading NP×NP triangle of tri (a zero pivot gives 0). */
 static void tri_back_substitute(const float *tri, float *b)
 {
+    const float *ri = tri + linalg_tri_index(NCOL, NP - 1, NP - 1);   /* row i from its diagonal */
     for (int i = NP - 1; i >= 0; i--) {
-        for (int k = i + 1; k < NP; k++) {
-            b[i] -= tri[linalg_tri_index(NCOL, i, k)] * b[k];
+        if (i < NP - 1) {
+            ri -= NCOL - i;   /* row i is NCOL − i floats long */
         }
-        const float d = tri[linalg_tri_index(NCOL, i, i)];
+        for (int k = i + 1; k < NP; k++) {
+            b[i] -= ri[k - i] * b[k];
+        }
+        const float d = ri[0];
         b[i] = (fabsf(d) > 1e-20f) ? b[i] / d : 0.0f;
     }
 }
