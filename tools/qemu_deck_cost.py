@@ -4,7 +4,11 @@ case of tools/prediction_distribution.py's PLANE_DECK mode (same draws for the s
 is replayed through compass-bench under QEMU (tools/qemu_bench.sh, -icount shift=0), and
 the solve job's steps are summed. Prints one line per case and the distribution.
 
-    qemu_deck_cost.py --sim SIM --gen GEN --elf ELF [--cases N] [--seed S]
+    qemu_deck_cost.py --sim SIM --gen GEN --elf ELF [--cases N] [--seed S] [--max-dip DEG]
+
+--max-dip: the dip's range, ±70° as prediction_distribution.py's plane modes draw it (the
+default); docs/benchmarks.md's round four and five tables drew ±75° (--max-dip 75), harder
+cases and not the accuracy tables' ones.
 """
 import argparse
 import os
@@ -42,12 +46,13 @@ def main():
     ap.add_argument("--elf", required=True)
     ap.add_argument("--cases", type=int, default=20)
     ap.add_argument("--seed", type=int, default=11)
+    ap.add_argument("--max-dip", type=float, default=70.0)
     a = ap.parse_args()
     a.sim, a.gen, a.elf = (os.path.abspath(x) for x in (a.sim, a.gen, a.elf))
     rng = random.Random(a.seed)
     totals = []
     for i in range(a.cases):
-        case = pd.random_case(rng)
+        case = pd.random_case(rng, False, a.max_dip)
         with tempfile.TemporaryDirectory() as tmp:
             out = solve_cost(a, case, tmp)
         if out is None:
