@@ -17,6 +17,14 @@ symmetric draws a symmetric soft iron (no rotation about the vertical for a leve
 miss); general (the default, as for the space modes) has independent off-diagonal terms,
 whose antisymmetric part a level turn cannot see at all.
 
+Weak tilts (PLANE_DECK): --deck-amp A rolls the turn ±A° (pitch ±A·--deck-pitch-ratio,
+default 0.6: ±10 / ±6); --eval-holds own moves the evaluation sweeps from ±10° to ±A;
+--judge within|level|all judges the holds within the turn's own largest tilt, the level
+ones, or all (the default); --dip-abs LO:HI redraws |dip| in [LO, HI]. --details lines
+carry the CAL,TERMS line and the refused cases too; with a non-default --judge or
+--eval-holds, the measured maxima by group of holds. The defaults print what they printed
+before these options.
+
 --ref: PLANE_POINTS with each point's reference heading (CAL,POINT,<deg>): the deviation
 curve's constant term then measures the rotation about the vertical. --details FILE: one
 JSON line per case (the case's parameters, the RESULT fields, measured level / tilted max)
@@ -71,21 +79,49 @@ MODES = {
 }
 
 
-def deck_scenario(case, tmp):
-    """plane_deck_roll10.scn with this case's roll and pitch frequencies (a program line,
-    which --set cannot change)."""
+def deck_scenario(case, tmp, eval_amp=None):
+    """plane_deck_roll10.scn with this case's roll and pitch (a program line, which --set
+    cannot change). eval_amp: the evaluation sweeps at ±eval_amp instead of ±10 (roll ±A,
+    pitch ±A, pitch 0.6A / roll -0.8A, level last: the same hold indices)."""
     src = open(os.path.join(HERE, "..", "tests", "replay", "scenarios", "plane_deck_roll10.scn")).read()
+    assert "deck 10 0.15 6 0.1\n" in src
+    src = src.replace("deck 10 0.15 6 0.1\n", f"deck {case['deck']}\n")
+    if eval_amp is not None:
+        A = eval_amp
+        for old, (p, r) in {"0 10": (0, A), "0 -10": (0, -A), "10 0": (A, 0), "-10 0": (-A, 0),
+                            "6 -8": (0.6 * A, -0.8 * A)}.items():
+            line = f"sweep 0 330 30 {old} 2 1.5\n"
+            assert line in src, line
+            src = src.replace(line, f"sweep 0 330 30 {p:.4f} {r:.4f} 2 1.5\n")
     path = os.path.join(tmp, "deck.scn")
     with open(path, "w") as f:
-        f.write(src.replace("deck 10 0.15 6 0.1\n", f"deck {case['deck']}\n"))
+        f.write(src)
     return path
 
 
-def deck_case_scenario(case, tmp):
+def deck_case_scenario(case, tmp, amp=10.0, eval_amp=None, ratio=0.6):
     """A PLANE_DECK case's scenario: roll and pitch frequencies from the case's own seed (the
-    space modes' draws stay as they were)."""
+    space modes' draws stay as they were); roll ±amp, pitch ±ratio·amp (10, 0.6: ±10 / ±6)."""
     r = random.Random(int(case["seed"]))
-    return deck_scenario(dict(case, deck=f"10 {r.uniform(0.1, 0.2):.3f} 6 {r.uniform(0.1, 0.2):.3f}"), tmp)
+    deck = f"{amp:g} {r.uniform(0.1, 0.2):.3f} {ratio * amp:g} {r.uniform(0.1, 0.2):.3f}"
+    return deck_scenario(dict(case, deck=deck), tmp, eval_amp)
+
+
+def tilt_deg(p, r):
+    c = math.cos(math.radians(p)) * math.cos(math.radians(r))
+    return math.degrees(math.acos(max(-1.0, min(1.0, c))))
+
+
+def turn_tilt(truth_csv):
+    """The turn's (segment 1) max tilt, max |roll|, max |pitch| from the truth."""
+    tm = rm = pm = 0.0
+    for row in csv.DictReader(open(truth_csv)):
+        if row["segment"] == "1":
+            p, r = float(row["pitch_deg"]), float(row["roll_deg"])
+            tm = max(tm, tilt_deg(p, r))
+            rm = max(rm, abs(r))
+            pm = max(pm, abs(p))
+    return tm, rm, pm
 
 
 def replay_command(sim, gen, scn, session, keep, case):
@@ -101,7 +137,8 @@ def run_case(a, case, tmp):
     name, session, first = MODES[a.mode]
     scn = os.path.join(a.scenarios, name)
     if a.mode == "PLANE_DECK":
-        scn = deck_case_scenario(case, tmp)
+        eval_amp = a.deck_amp if a.eval_holds == "own" else None
+        scn = deck_case_scenario(case, tmp, a.deck_amp, eval_amp, a.deck_pitch_ratio)
     if a.ref:
         session += ":OK:ref"
     cmd = replay_command(a.sim, a.gen, scn, session, tmp, case)
@@ -109,6 +146,8 @@ def run_case(a, case, tmp):
         cmd += ["--cmd", c]
     r = subprocess.run(cmd, capture_output=True, text=True)
     res = next((l.split(" ", 1)[1] for l in open(os.path.join(tmp, "out.txt")) if "$PMCL,CAL,RESULT," in l), "")
+    case["terms"] = next((l.split(" ", 1)[1].strip() for l in open(os.path.join(tmp, "out.txt"))
+                          if "$PMCL,CAL,TERMS," in l), "")
     f = res.split("*")[0].split(",")
     if r.returncode != 0 or len(f) < 9 or f[3] != "OK":
         return None, res + " " + r.stdout.strip().splitlines()[-1][:300] if r.stdout.strip() else res
@@ -120,7 +159,40 @@ def run_case(a, case, tmp):
                               os.path.join(tmp, "out.txt"), "--truth", os.path.join(tmp, "truth.csv"),
                               f"--from={t0}", f"--until={t1}", "--quiet", "--json"], capture_output=True, text=True)
         return json.loads(rep.stdout.strip().splitlines()[-1])["heading_max"]
-    measured = worst(t_from)
+    if a.mode == "PLANE_DECK" and (a.judge != "all" or a.eval_holds != "fixed"):
+        # Judged holds: all from the first evaluated (default), or only those whose tilt lies
+        # within the turn's own largest tilt (--judge within; 0.05 deg margin for rounding).
+        tmax, rmax, pmax = turn_tilt(os.path.join(tmp, "truth.csv"))
+        case.update(turn_tilt_max=round(tmax, 3), turn_roll_max=round(rmax, 3), turn_pitch_max=round(pmax, 3))
+        ev = holds[first:]
+        def rng_of(hs):
+            return float(hs[0]["t_start_s"]) - 1e-6, float(hs[-1]["t_end_s"]) + 1e-6
+        def worst_of(hs):
+            # holds are contiguous groups: take the max over each group's time span
+            m, grp = None, []
+            for h in hs + [None]:
+                if h is not None and (not grp or int(h["hold"]) == int(grp[-1]["hold"]) + 1):
+                    grp.append(h)
+                    continue
+                if grp:
+                    v = worst(*rng_of(grp))
+                    m = v if m is None else max(m, v)
+                grp = [h] if h is not None else []
+            return m
+        tilt = lambda h: tilt_deg(float(h["pitch_deg"]), float(h["roll_deg"]))
+        level = [h for h in ev if tilt(h) < 1e-6]
+        tilted = [h for h in ev if tilt(h) >= 1e-6]
+        inside = [h for h in ev if tilt(h) <= tmax + 0.05]
+        case["measured_level"] = worst_of(level)
+        case["measured_tilted"] = worst_of(tilted) if tilted else None
+        case["measured_within"] = worst_of(inside)
+        case["n_within"] = len(inside)
+        case["hold_tilt_max"] = round(max(tilt(h) for h in ev), 3)
+        case["measured_all"] = worst(t_from)
+        measured = {"all": case["measured_all"], "within": case["measured_within"],
+                    "level": case["measured_level"]}[a.judge]
+    else:
+        measured = worst(t_from)
     if a.details and a.mode.startswith("SPACE"):
         # Level part of the evaluation: SPACE_POINTS holds 12-23; the tumble's level holds.
         lv = [h for h in holds[first:] if abs(float(h.get("pitch_deg", 0))) < 1e-6 and abs(float(h.get("roll_deg", 0))) < 1e-6]
@@ -141,6 +213,16 @@ def main():
     ap.add_argument("--iron", default="general", choices=["general", "symmetric"])
     ap.add_argument("--ref", action="store_true")
     ap.add_argument("--details")
+    ap.add_argument("--dip-abs", help="LO:HI: |dip| drawn in [LO, HI] deg, random sign (other draws unchanged)")
+    ap.add_argument("--deck-amp", type=float, default=10.0,
+                    help="PLANE_DECK: roll amplitude A deg of the turn (pitch ratio*A)")
+    ap.add_argument("--deck-pitch-ratio", type=float, default=0.6,
+                    help="PLANE_DECK: pitch amplitude / roll amplitude (0.6: the tool's ±10/±6)")
+    ap.add_argument("--eval-holds", default="fixed", choices=["fixed", "own"],
+                    help="PLANE_DECK: evaluation sweeps at ±10 (fixed, the scenario's) or at ±A (own)")
+    ap.add_argument("--judge", default="all", choices=["all", "within", "level"],
+                    help="PLANE_DECK: holds judged: all evaluated, those within the turn's own max tilt, "
+                         "or level only")
     ap.add_argument("--cmd", action="append",
                     help="a command sent before the data (e.g. '$PMCL,SET,FILTER,0': the output as the "
                          "interval mean, without the estimator's settling after each move)")
@@ -154,10 +236,19 @@ def main():
     for i in range(a.cases):
         # Plane modes: dip to ±70° (a level turn needs a horizontal field).
         case = random_case(rng, a.iron == "symmetric", 70.0 if a.mode.startswith("PLANE") else 75.0)
+        if a.dip_abs:
+            # Redraw the dip only (own generator: the other draws stay those of --seed).
+            lo, hi = (float(x) for x in a.dip_abs.split(":"))
+            r2 = random.Random(a.seed * 100003 + i)
+            fs = case["field"].split(",")
+            fs[1] = f"{r2.choice([-1.0, 1.0]) * r2.uniform(lo, hi):.2f}"
+            case["field"] = ",".join(fs)
         with tempfile.TemporaryDirectory() as tmp:
             pm, res = run_case(a, case, tmp)
         if pm is None:
             refused += 1   # a refused calibration reports no figure to judge
+            if details:
+                details.write(json.dumps(dict(case, index=i, refused=True, result=res.strip())) + "\n")
             if not a.json:
                 print(f"case {i:3d}: refused {res}")
             continue
