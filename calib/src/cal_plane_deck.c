@@ -800,25 +800,37 @@ static void debias_begin(struct cal_plane_deck_work *w)
     w->phase = CAL_DECK_PHASE_DEBIAS;
 }
 
-int cal_plane_deck_debias_ok(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr,
-                             float field_ut, int converged)
+/* The correction is small: W moved by at most CAL_DECK_DEBIAS_MAX_REL of its size, h by
+ * that share of the field. */
+static int correction_small(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr,
+                            float field_ut)
 {
     float dw = 0.0f, ww = 0.0f;
-    mat3f_t sym;
     for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++) {
             const float d = w_corr->m[i][j] - w_plain->m[i][j];
             dw += d * d;
             ww += w_plain->m[i][j] * w_plain->m[i][j];
-            sym.m[i][j] = 0.5f * (w_corr->m[i][j] + w_corr->m[j][i]);
         }
     }
     const vec3f_t dh = vec3f_sub(h_corr, h_plain);
     const float lim = CAL_DECK_DEBIAS_MAX_REL * CAL_DECK_DEBIAS_MAX_REL;
+    return dw <= lim * ww && vec3f_dot(dh, dh) <= lim * field_ut * field_ut;
+}
+
+int cal_plane_deck_debias_ok(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr,
+                             float field_ut, int converged)
+{
+    mat3f_t sym;
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            sym.m[i][j] = 0.5f * (w_corr->m[i][j] + w_corr->m[j][i]);
+        }
+    }
     float emin, emax;
     struct onsite_params params;
     onsite_params_from_hard_soft(&params, w_corr, h_corr);
-    return converged && dw <= lim * ww && vec3f_dot(dh, dh) <= lim * field_ut * field_ut &&
+    return converged && correction_small(w_plain, h_plain, w_corr, h_corr, field_ut) &&
            ellipsoid_w_eig_range(&sym, &emin, &emax) == 0 && onsite_params_valid(&params);
 }
 
@@ -847,6 +859,16 @@ static void debias_guard(struct cal_plane_deck_work *w, int converged)
         return;
     }
     debias_refuse(w);
+    if (!converged && !correction_small(&w0, h0, &w1, h1, p->field_ut)) {
+        /* A run that went far off without converging says nothing of the bias (its shift
+         * reached 178° on a turn 0.8° off); its first step, the first-order correction,
+         * does — unless that is far off too: then the bias is not known
+         * (cal_plane_deck_finish refuses). A large correction that converged stays the
+         * shift's alternative: on calm decks it is the better-placed one. */
+        memcpy(w->t_ref, w->t_first, sizeof w->t_ref);
+        unpack(p, w->t_ref, &w1, &h1);
+        w->bias_unknown = !correction_small(&w0, h0, &w1, h1, p->field_ut);
+    }
 }
 
 /* 1 when a prior holds a term that is not determined (hold_decision). */
@@ -870,6 +892,9 @@ static int run_continue(struct cal_plane_deck_work *w, int more)
         return 0;
     }
     w->it++;
+    if (debias && w->it == 1) {
+        memcpy(w->t_first, w->t, sizeof w->t_first);   /* θ + C·v: the first-order correction */
+    }
     if (more > 0 && w->it < GN_ITER) {
         return 1;
     }
@@ -981,6 +1006,9 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
     if (why != CAL_OK) {
         return work_fail(w, why);
     }
+    if (w->bias_unknown) {
+        return work_fail(w, CAL_FAIL_NUMERICAL);   /* no figure could be had (debias_guard) */
+    }
     q->coverage_pct = w->turn.coverage_pct;
     if (!(w->turn.gap_deg <= w->max_gap_deg)) {
         return work_fail(w, CAL_FAIL_POOR_COVERAGE);
@@ -1020,6 +1048,11 @@ __attribute__((noinline)) int cal_plane_deck_predict_begin(struct cal_plane_deck
     unpack(&w->p, w->t, &wt, &h);
     w->ss = 0.0f;
     w->shift_max_deg = 0.0f;
+    w->hz_assumed_max_deg = 0.0f;
+    /* hz held at an uninformed 0: its assumed size, in θ's units (cal_plane_deck.h). */
+    w->hz_assumed_sigma = (w->info->used && w->info->hz_source == CAL_DECK_HZ_ZERO)
+                              ? cal_deck_hz_assumed_ut(h) / w->p.s
+                              : 0.0f;
     w->count = 0;
     w->attitude = 0;
     /* W⁻¹ after the covariance: it shares the triangle's memory, now read. */
@@ -1051,6 +1084,34 @@ void cal_plane_deck_heading_gradient(const struct cal_plane_deck_problem *p, con
     }
 }
 
+/* hz held at an uninformed 0 (cal_plane_deck.h): its error is the installation's hz, not
+ * the data's standard error, so the term leaves the covariance's share: var becomes the
+ * variance given hz, and hz's whole effect, the total derivative gᵀC·e_z / C_zz (what the
+ * fitted terms' response to hz adds to its own), times the assumed size sigma, goes to the
+ * assumed part's largest. cov: the packed covariance; grad: the heading gradient (deg). */
+static void held_hz_split(const float *cov, const float *grad, float sigma, float *var, float *assumed_max_deg)
+{
+    float gc = 0.0f;
+    for (int i = 0; i < NP; i++) {
+        gc += grad[i] * cov[(i <= T_HZ) ? linalg_tri_index(NP, i, T_HZ) : linalg_tri_index(NP, T_HZ, i)];
+    }
+    const float czz = cov[linalg_tri_index(NP, T_HZ, T_HZ)];
+    if (!(czz > 0.0f)) {
+        return;   /* no covariance for hz: the marginal var stays */
+    }
+    *var -= gc * gc / czz;
+    const float effect = fabsf(gc / czz) * sigma;
+    if (isfinite(effect)) {
+        *assumed_max_deg = fmaxf(*assumed_max_deg, effect);
+    }
+}
+
+float cal_deck_hz_assumed_ut(vec3f_t h_carrier_ut)
+{
+    const float per_axis = sqrtf(0.5f * (h_carrier_ut.x * h_carrier_ut.x + h_carrier_ut.y * h_carrier_ut.y));
+    return isfinite(per_axis) ? fmaxf(per_axis, CAL_DECK_HZ_ASSUMED_MIN_UT) : CAL_DECK_HZ_ASSUMED_MIN_UT;
+}
+
 /* One test attitude of heading_sigma_deg: set = index / 12 (level, roll, pitch by the
  * tilt), heading (index % 12)·30°. */
 static void predict_attitude(struct cal_plane_deck_work *w, int index)
@@ -1076,6 +1137,9 @@ static void predict_attitude(struct cal_plane_deck_work *w, int index)
         }
         var += 2.0f * grad[i] * row;
         c += NP - i;
+    }
+    if (w->hz_assumed_sigma > 0.0f) {
+        held_hz_split(w->cov, grad, w->hz_assumed_sigma, &var, &w->hz_assumed_max_deg);
     }
     w->ss += fmaxf(var, 0.0f);
     w->count++;
@@ -1121,6 +1185,7 @@ enum cal_reason cal_plane_deck_end(struct cal_plane_deck_work *w)
     struct cal_quality *q = &io->quality;
     w->info->heading_sigma_deg = w->sigma_deg;
     w->info->shift_deg = w->shift_max_deg;
+    w->info->hz_assumed_deg = w->hz_assumed_max_deg;
     onsite_params_from_hard_soft(&io->params, &w->w, w->h);
     io->soft_w = w->w;
     io->hard_iron_ut = w->h;

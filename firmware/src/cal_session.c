@@ -7,6 +7,7 @@
 #include "calib/cal_space_moments.h"
 #include "firmware/cal_session_plane.h"
 #include "firmware/cal_solve_job.h"
+#include "firmware/onsite_record.h"
 #include "calib/angles.h"
 
 
@@ -310,6 +311,11 @@ void cal_session_reference_finish(struct cal_session *s)
     } else {
         r->field_ut = q->field_ut;
         r->dip_deg = isfinite(q->dip_deg) ? q->dip_deg : 0.0f;
+    }
+    if (q->reason == CAL_OK && !onsite_record_valid(r)) {
+        /* An OK result is one SAVE can store: a figure or a reference the boot check would
+         * refuse (a non-finite or > 180° figure) ends the session here, not at SAVE. */
+        s->result.quality.reason = CAL_FAIL_NUMERICAL;
     }
 }
 

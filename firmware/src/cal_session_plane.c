@@ -263,9 +263,13 @@ enum cal_reason session_plane_finish(struct cal_session *s, const struct compass
             float r = cal_plane_reading_sigma_deg(q->residual_rms_ut, q->field_ut, circle_samples_per_reading(s));
             fit_deg = isfinite(r) ? hypotf(fit_deg, r) : fit_deg;
         }
-        q->heading_error_max_deg = cal_plane_predict_max_deg(fit_deg, &s->result.params.a, gap,
-                                                             deck && s->deck.rotation_fitted, deck);
-        q->assumed_error_deg = cal_plane_assumed_deg(&s->result.params.a, deck && s->deck.rotation_fitted);
+        /* A deck's vertical hard iron held at an uninformed 0 is assumed too (cal_plane_deck.h). */
+        const float hz_deg = deck ? s->deck.hz_assumed_deg : 0.0f;
+        q->heading_error_max_deg = hypotf(cal_plane_predict_max_deg(fit_deg, &s->result.params.a, gap,
+                                                                    deck && s->deck.rotation_fitted, deck),
+                                          hz_deg);
+        q->assumed_error_deg =
+            hypotf(cal_plane_assumed_deg(&s->result.params.a, deck && s->deck.rotation_fitted), hz_deg);
     }
     if (why == CAL_OK) {
         carrier_to_sensor_frame(&s->result.params, &model->R_carrier_sensor);

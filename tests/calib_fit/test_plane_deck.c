@@ -183,6 +183,7 @@ static void rolling_deck_determines_vertical_terms(void **state)
     assert_int_equal(info.hz_source, CAL_DECK_HZ_FITTED);
     assert_int_equal(info.couplings_fitted, 5);
     assert_int_equal(info.rotation_fitted, 1);
+    assert_true(info.hz_assumed_deg == 0.0f);   /* fitted: nothing assumed */
     assert_true(fabsf(res.hard_iron_ut.z - 6.0f) < 0.2f);
     assert_true(fabsf(res.hard_iron_ut.x + 7.4f) < 0.1f && fabsf(res.hard_iron_ut.y + 1.5f) < 0.1f);
     double err = max_error_deg(&d, &res.params, 10.0);
@@ -423,6 +424,97 @@ static void refused_correction_keeps_the_plain_solution(void **state)
     deck_noise_ut = 0.03;
 }
 
+/* Heading difference (deg) between two corrections over 12 headings at level and at +tilt
+ * of roll and of pitch (clean readings of d), the largest. */
+static double max_heading_difference_deg(const struct synth_distortion *d, const struct onsite_params *p1,
+                                         const struct onsite_params *p2, double tilt_deg)
+{
+    double worst = 0.0;
+    const double att[3][2] = {{0, 0}, {0, tilt_deg}, {tilt_deg, 0}};
+    for (int a = 0; a < 3; a++) {
+        for (int k = 0; k < 12; k++) {
+            double c[3][3], b[3], g[3], m[3];
+            synth_euler_to_c(30.0 * k, att[a][0], att[a][1], c);
+            synth_body(d, c, b, g);
+            synth_measure(d, b, 0.0, NULL, m);
+            const vec3f_t mf = vec3f((float)m[0], (float)m[1], (float)m[2]);
+            const vec3f_t gf = vec3f((float)g[0], (float)g[1], (float)g[2]);
+            struct attitude o1, o2;
+            attitude_compute(gf, onsite_apply(p1, mf), &o1);
+            attitude_compute(gf, onsite_apply(p2, mf), &o2);
+            worst = fmax(worst, fabs(synth_angle_diff_deg(o1.heading_deg, o2.heading_deg)));
+        }
+    }
+    return worst;
+}
+
+/* A deck that barely tilts (±2° roll, ±1° pitch, 65° of dip) cannot determine hz, and with
+ * no field expected it is held at 0, whatever the installation has (20 µT here, with 25 µT
+ * horizontally). The figure then assumes hz of the horizontal hard iron's size per axis
+ * (17.7 µT; cal_plane_deck.h): the
+ * assumed part is that size times hz's heading effect with the fitted terms' response,
+ * which re-solving with the held value moved by 1 µT measures independently (within 20 %);
+ * the error at the turn's own tilt is that response times the true hz, and the figure with
+ * the assumed part bounds it, which the measured part alone does not. */
+static void held_hz_is_in_the_assumed_part(void **state)
+{
+    (void)state;
+    struct synth_distortion d;
+    deck_dip_deg = 65.0;
+    deck_noise_ut = 0.1;
+    deck_distortion(&d, 0.0);
+    d.h[0] = -20.0;
+    d.h[1] = 15.0;
+    d.h[2] = 20.0;
+    deck_turn(&d, 2.0, 1.0, 0.0, 31, &turn_buf);
+    struct cal_result res, moved;
+    struct cal_deck_info info, info_moved;
+    assert_int_equal(solve_turn(&turn_buf, &res, &info), CAL_OK);
+    assert_int_equal(info.used, 1);
+    assert_int_equal(info.hz_source, CAL_DECK_HZ_ZERO);
+    assert_true(fabsf(res.hard_iron_ut.z) < 0.1f);   /* held at 0 (by a stiff prior) */
+    const float assumed_ut = cal_deck_hz_assumed_ut(res.hard_iron_ut);
+    const vec3f_t hf = res.hard_iron_ut;
+    assert_float_equal(assumed_ut, sqrtf(0.5f * (hf.x * hf.x + hf.y * hf.y)), 1e-4f);
+    assert_true(fabsf(assumed_ut - 17.7f) < 2.0f);   /* √((20² + 15²)/2), as fitted beside a wrong hz */
+    assert_float_equal(cal_deck_hz_assumed_ut(vec3f(1.0f, -2.0f, 30.0f)), CAL_DECK_HZ_ASSUMED_MIN_UT, 0.0f);
+    assert_float_equal(cal_deck_hz_assumed_ut(vec3f(NAN, 0.0f, 0.0f)), CAL_DECK_HZ_ASSUMED_MIN_UT, 0.0f);
+    /* The held value comes from the 2-D start's hz (io); moved by 1 µT. */
+    struct cal_plane_options opt;
+    cal_plane_options_default(&opt);
+    opt.tilt_limit_deg = CAL_DECK_TILT_LIMIT_DEG;
+    opt.max_residual_pct = 10.0f;
+    opt.circle_max_gap_deg = 360.0f;
+    struct cal_plane_turn turn;
+    cal_plane_turn_make(&turn_buf.tracker.bins, &turn_buf.level_sums, turn_buf.tilt_max, &turn);
+    assert_int_equal(cal_plane_circle_solve(&turn_buf.level, &turn, &opt, &moved), CAL_OK);
+    moved.hard_iron_ut.z += 1.0f;
+    assert_int_equal(cal_plane_deck_refine(&turn_buf.mag, &turn_buf.dip, &turn, 0,
+                                           sqrtf(turn_buf.tilt_sq / (float)turn_buf.n), turn_buf.tilt_max, 2.0f,
+                                           45.0f, &moved, &info_moved),
+                     CAL_OK);
+    assert_int_equal(info_moved.rotation_fitted, info.rotation_fitted);
+    assert_int_equal(info_moved.couplings_fitted, info.couplings_fitted);
+    assert_float_equal(moved.hard_iron_ut.z, res.hard_iron_ut.z + 1.0f, 0.05f);
+    const double tilt = turn_buf.tilt_max;
+    const double per_ut = max_heading_difference_deg(&d, &res.params, &moved.params, tilt);
+    const double err = max_error_deg(&d, &res.params, tilt);
+    const float measured_part = cal_plane_predict_max_deg(info.heading_sigma_deg, &res.params.a, 0.0f,
+                                                          info.rotation_fitted, 1);
+    const float reported = hypotf(measured_part, info.hz_assumed_deg);
+    printf("deck ±2/±1, dip 65, hz 20 held at 0: error %.3f within %.2f deg; assumed hz %.2f uT, "
+           "allowance %.3f deg (re-solved %.3f deg per uT: %.3f); measured part %.3f, figure %.3f\n",
+           err, tilt, (double)assumed_ut, (double)info.hz_assumed_deg, per_ut, per_ut * assumed_ut,
+           (double)measured_part, (double)reported);
+    assert_true(info.hz_assumed_deg > 0.0f);
+    assert_true(fabs(info.hz_assumed_deg - per_ut * assumed_ut) <= 0.2 * per_ut * assumed_ut);
+    assert_true(fabs(err - per_ut * 20.0) <= 0.25 * per_ut * 20.0);   /* the error is the held hz's */
+    assert_true(err > 1.5 * measured_part + 0.02);
+    assert_true(0.5 * reported - 0.02 <= err && err <= 1.5 * reported + 0.02);
+    deck_dip_deg = 45.6;
+    deck_noise_ut = 0.03;
+}
+
 /* The correction's guard, on constructed solutions: a small correction that keeps W
  * positive definite passes; one that did not converge, a large one (W or h), one whose W
  * turns an axis over, and one with invalid parameters are refused. */
@@ -555,6 +647,7 @@ int main(void)
         cmocka_unit_test(refused_correction_keeps_the_plain_solution),
         cmocka_unit_test(debias_converges_under_rounding),
         cmocka_unit_test(heading_gradient_matches_differences),
+        cmocka_unit_test(held_hz_is_in_the_assumed_part),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -40,6 +40,8 @@ target_link_libraries(test_cal_solve_job_deck PRIVATE compass_test_support)
 # Issue 10 part 3, plane modes: session bytes per mode, the capped PLANE_POINTS set, the
 # PLANE_CIRCLE reference and gap without points.
 compass_firmware_test(test_cal_session_plane_memory test_cal_session_plane_memory.c)
+# An OK calibration result is always one SAVE can store.
+compass_firmware_test(test_cal_result_saveable test_cal_result_saveable.c)
 # Issue 10 part 5: the on-site accelerometer offset (estimate, correction stage, record v2).
 compass_firmware_test(test_onsite_acc_offset test_onsite_acc_offset.c)
 target_link_libraries(test_onsite_acc_offset PRIVATE compass_test_support)

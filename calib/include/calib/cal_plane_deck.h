@@ -105,7 +105,20 @@ struct cal_deck_info {
                                * and the bias-corrected solution over the test attitudes */
     int debiased;             /* 1: the noise bias was removed (below); 0: the plain
                                * least-squares solution (the correction failed a guard) */
+    float hz_assumed_deg;     /* hz held at an uninformed 0: the largest heading error its
+                               * assumed size leaves over the test attitudes (below); 0
+                               * otherwise */
 };
+/* hz held at an uninformed 0 (no field expected, the tilts too small to determine it): its
+ * error is whatever vertical hard iron the installation has, which no data here measure.
+ * The figure assumes it is the size of the horizontal hard iron per axis the turn did
+ * measure, √((hx² + hy²)/2), at least CAL_DECK_HZ_ASSUMED_MIN_UT. Its heading effect, with
+ * the fitted terms' response to the held value (the rotation about the vertical follows
+ * it most), is reported as the figure's assumed part, like the level turn's rotation
+ * (cal_plane_predict.h); the covariance then keeps only the terms' variance given hz. */
+#define CAL_DECK_HZ_ASSUMED_MIN_UT 5.0f
+/* The assumed size (µT) of an uninformed vertical hard iron, from the fitted h (carrier). */
+float cal_deck_hz_assumed_ut(vec3f_t h_carrier_ut);
 /* The errors-in-variables bias, and its removal. The field noise enters both blocks'
  * residuals through W: the dip rows' gᵀ·W·(m − h) through the vertical row W₃ (variance
  * σ²·|W₃|²), the magnitude rows' through b̂ᵀ·W (σ²·b̂ᵀWWᵀb̂, mostly W₃ again at high dip). So
@@ -128,7 +141,11 @@ struct cal_deck_info {
  * the corrected solution must also pass the dip and residual limits. Otherwise the plain
  * solution stays (info->debiased = 0).
  * The figure's systematic part: s, the largest heading difference between the plain and
- * the corrected solution over the test attitudes. Not applied, the whole bias s is a
+ * the corrected solution over the test attitudes (a refused correction that neither
+ * converged nor stayed small, a run gone far off, is replaced there by the run's first
+ * step, θ + C·v; when that is not small either, the bias is not known and the turn is
+ * refused NUMERICAL: the tilts were too weak for the fit, and any figure would be a
+ * guess). Not applied, the whole bias s is a
  * systematic shift, in quadrature with the max figure: the 1-σ figure becomes
  * √(σ² + (s / CAL_PLANE_DECK_MAX_FACTOR)²). Applied, nothing is left of it to first order,
  * and no term is added (a quarter of s put more cases over-predicted than it covered). */
@@ -234,6 +251,13 @@ struct cal_plane_deck_work {
      * the test attitudes (deg). */
     float shift_max_deg;
     float t_ref[CAL_DECK_PARAMS];
+    float t_first[CAL_DECK_PARAMS];     /* the DEBIAS run's first step: the first-order
+                                         * correction, the shift's alternative when the run
+                                         * went far off */
+    int bias_unknown;                   /* 1: that first step went far off too: refused */
+    /* hz held at an uninformed 0: its assumed size (θ's units; 0: not held so) and the
+     * largest heading error it leaves over the test attitudes (deg). */
+    float hz_assumed_sigma, hz_assumed_max_deg;
     /* The triangle being built; once inverted, the covariance (packed upper triangle) and
      * W⁻¹ for the prediction's test attitudes. */
     union {
