@@ -30,6 +30,10 @@ curve's constant term then measures the rotation about the vertical. --details F
 JSON line per case (the case's parameters, the RESULT fields, measured level / tilted max)
 for studying which cases fall outside.
 
+--max-under K: also count the cases measured > 3x the figure and > 1 deg (an under-prediction
+no band tolerates) and the OK results the replay could not finish (e.g. SAVE refused the
+record); exit 1 when more than K of the first or any of the second.
+
 Exit 1 when --min-share is given and not met.
 """
 import argparse
@@ -227,11 +231,15 @@ def main():
                     help="a command sent before the data (e.g. '$PMCL,SET,FILTER,0': the output as the "
                          "interval mean, without the estimator's settling after each move)")
     ap.add_argument("--min-share", type=float)
+    ap.add_argument("--max-under", type=int,
+                    help="exit 1 when more cases than this are measured > 3x the figure and > 1 deg, or "
+                         "any OK result could not be finished (saved)")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
     rng = random.Random(a.seed)
     ratios, inside, refused = [], 0, 0
     inside_measured, with_assumed = 0, 0
+    under, unsaved = 0, 0
     details = open(a.details, "w") if a.details else None
     for i in range(a.cases):
         # Plane modes: dip to ±70° (a level turn needs a horizontal field).
@@ -247,6 +255,7 @@ def main():
             pm, res = run_case(a, case, tmp)
         if pm is None:
             refused += 1   # a refused calibration reports no figure to judge
+            unsaved += res.startswith("$PMCL,CAL,RESULT,OK,")   # an OK the replay could not finish
             if details:
                 details.write(json.dumps(dict(case, index=i, refused=True, result=res.strip())) + "\n")
             if not a.json:
@@ -271,6 +280,7 @@ def main():
                                                                     0.5 * lo - 0.02 <= m <= 1.5 * hi + 0.02)))
                           + "\n")
         inside += ok
+        under += m > 3.0 * p and m > 1.0
         ratios.append(m / p if p > 0 else float("inf"))
         if not a.json:
             print(f"case {i:3d}: predicted {p:.2f}  measured {m:.3f}  ratio {ratios[-1]:.2f}  "
@@ -289,6 +299,10 @@ def main():
           f"95 % {summary['ratio_p95']:.2f}, max {summary['ratio_max']:.2f}"
           + (f"; measured part alone (figure less the assumed): {100 * summary['inside_share_measured_part']:.1f} % inside"
              if with_assumed else ""))
+    if a.max_under is not None:
+        print(f"{under} measured > 3x the figure and > 1 deg; {unsaved} OK results not finished (saved)")
+        if under > a.max_under or unsaved:
+            return 1
     if a.min_share is not None and share < a.min_share:
         return 1
     return 0

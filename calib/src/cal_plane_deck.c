@@ -1086,8 +1086,8 @@ void cal_plane_deck_heading_gradient(const struct cal_plane_deck_problem *p, con
 
 /* hz held at an uninformed 0 (cal_plane_deck.h): its error is the installation's hz, not
  * the data's standard error, so the term leaves the covariance's share: var becomes the
- * variance given hz, and hz's whole effect, the total derivative gᵀC·e_z / C_zz (what the
- * fitted terms' response to hz adds to its own), times the assumed size sigma, goes to the
+ * variance given hz, and hz's whole effect, the total derivative gᵀC·e_z / C_zz (hz's own
+ * and the other terms' regression on it), times the assumed size sigma, goes to the
  * assumed part's largest. cov: the packed covariance; grad: the heading gradient (deg). */
 static void held_hz_split(const float *cov, const float *grad, float sigma, float *var, float *assumed_max_deg)
 {

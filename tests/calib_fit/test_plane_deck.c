@@ -451,11 +451,12 @@ static double max_heading_difference_deg(const struct synth_distortion *d, const
 /* A deck that barely tilts (±2° roll, ±1° pitch, 65° of dip) cannot determine hz, and with
  * no field expected it is held at 0, whatever the installation has (20 µT here, with 25 µT
  * horizontally). The figure then assumes hz of the horizontal hard iron's size per axis
- * (17.7 µT; cal_plane_deck.h): the
- * assumed part is that size times hz's heading effect with the fitted terms' response,
- * which re-solving with the held value moved by 1 µT measures independently (within 20 %);
- * the error at the turn's own tilt is that response times the true hz, and the figure with
- * the assumed part bounds it, which the measured part alone does not. */
+ * (17.7 µT; cal_plane_deck.h): the assumed part is that size times hz's heading effect
+ * from the covariance. Re-solving with the held value moved by 1 µT measures the effect
+ * independently, here along this turn's path (no roll estimate of hz, so F follows the
+ * held value; the firmware starts from the roll's hz): within 20 %. The error at the
+ * turn's own tilt is the re-solved response times the true hz, and the figure with the
+ * assumed part bounds it, which the measured part alone does not. */
 static void held_hz_is_in_the_assumed_part(void **state)
 {
     (void)state;

@@ -320,6 +320,18 @@ add_test(NAME replay_prediction_distribution_deck
             --sim $<TARGET_FILE:compass-sim> --gen $<TARGET_FILE:scenario-gen> --scenarios ${SCN}
             --mode PLANE_DECK --cases 12 --seed 3 --min-share 0.9)
 set_tests_properties(replay_prediction_distribution_deck PROPERTIES TIMEOUT 300)
+# A calm deck (issue 10 part 2, round six): roll ±2.5°, pitch ±1.25°, judged within the
+# turn's own tilt, symmetric iron (no unseen rotation), 24 cases of seed 5. Too little tilt
+# to determine hz, which is then held at 0 (no field expected): the figure must carry it,
+# and no OK may be one SAVE refuses. Before round six, 2 cases were measured > 3x their
+# figure and > 1° (2.49° against 0.43°) and one OK (a 99.99° figure from a bias correction
+# gone far off) could not be saved; now none.
+add_test(NAME replay_prediction_distribution_calm_deck
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/prediction_distribution.py
+            --sim $<TARGET_FILE:compass-sim> --gen $<TARGET_FILE:scenario-gen> --scenarios ${SCN}
+            --mode PLANE_DECK --iron symmetric --seed 5 --cases 24 --deck-amp 2.5 --deck-pitch-ratio 0.5
+            --eval-holds own --judge within --max-under 0)
+set_tests_properties(replay_prediction_distribution_calm_deck PROPERTIES TIMEOUT 300)
 
 # Issue 10's table, the high-dip case: dip 76°, 0.8 mg of accelerometer offset left after
 # the factory correction. The accelerometer dominates here (tilt error × tan dip): the

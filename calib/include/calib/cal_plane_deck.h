@@ -112,10 +112,13 @@ struct cal_deck_info {
 /* hz held at an uninformed 0 (no field expected, the tilts too small to determine it): its
  * error is whatever vertical hard iron the installation has, which no data here measure.
  * The figure assumes it is the size of the horizontal hard iron per axis the turn did
- * measure, √((hx² + hy²)/2), at least CAL_DECK_HZ_ASSUMED_MIN_UT. Its heading effect, with
- * the fitted terms' response to the held value (the rotation about the vertical follows
- * it most), is reported as the figure's assumed part, like the level turn's rotation
- * (cal_plane_predict.h); the covariance then keeps only the terms' variance given hz. */
+ * measure, √((hx² + hy²)/2), at least CAL_DECK_HZ_ASSUMED_MIN_UT. Its heading effect is
+ * reported as the figure's assumed part, like the level turn's rotation
+ * (cal_plane_predict.h): the linear response of the prediction's covariance to hz (the
+ * other terms' regression on it, with the weak priors of the prediction and F as fitted;
+ * a model of how the held value moves them, not a re-solve: on simulated calm decks the
+ * error is 1.2× that response times the true hz, median of 50 turns); the covariance
+ * then keeps only the terms' variance given hz. */
 #define CAL_DECK_HZ_ASSUMED_MIN_UT 5.0f
 /* The assumed size (µT) of an uninformed vertical hard iron, from the fitted h (carrier). */
 float cal_deck_hz_assumed_ut(vec3f_t h_carrier_ut);
