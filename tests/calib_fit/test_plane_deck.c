@@ -117,18 +117,24 @@ static void deck_turn(const struct synth_distortion *d, double roll_deg, double 
     }
 }
 
-/* The session's sequence: 2-D start (deck limits), then the deck fit. */
-static enum cal_reason solve_turn_limit(const struct turn *t, float max_residual_pct, struct cal_result *res,
-                                       struct cal_deck_info *info)
+/* The session's 2-D start (deck limits): turn and res filled. */
+static enum cal_reason solve_start(const struct turn *t, struct cal_plane_turn *turn, struct cal_result *res)
 {
     struct cal_plane_options opt;
     cal_plane_options_default(&opt);
     opt.tilt_limit_deg = CAL_DECK_TILT_LIMIT_DEG;
     opt.max_residual_pct = 10.0f;
     opt.circle_max_gap_deg = 360.0f;
+    cal_plane_turn_make(&t->tracker.bins, &t->level_sums, t->tilt_max, turn);
+    return cal_plane_circle_solve(&t->level, turn, &opt, res);
+}
+
+/* The session's sequence: 2-D start, then the deck fit. */
+static enum cal_reason solve_turn_limit(const struct turn *t, float max_residual_pct, struct cal_result *res,
+                                       struct cal_deck_info *info)
+{
     struct cal_plane_turn turn;
-    cal_plane_turn_make(&t->tracker.bins, &t->level_sums, t->tilt_max, &turn);
-    enum cal_reason r = cal_plane_circle_solve(&t->level, &turn, &opt, res);
+    enum cal_reason r = solve_start(t, &turn, res);
     if (r != CAL_OK) {
         return r;
     }
@@ -481,14 +487,8 @@ static void held_hz_is_in_the_assumed_part(void **state)
     assert_float_equal(cal_deck_hz_assumed_ut(vec3f(1.0f, -2.0f, 30.0f)), CAL_DECK_HZ_ASSUMED_MIN_UT, 0.0f);
     assert_float_equal(cal_deck_hz_assumed_ut(vec3f(NAN, 0.0f, 0.0f)), CAL_DECK_HZ_ASSUMED_MIN_UT, 0.0f);
     /* The held value comes from the 2-D start's hz (io); moved by 1 µT. */
-    struct cal_plane_options opt;
-    cal_plane_options_default(&opt);
-    opt.tilt_limit_deg = CAL_DECK_TILT_LIMIT_DEG;
-    opt.max_residual_pct = 10.0f;
-    opt.circle_max_gap_deg = 360.0f;
     struct cal_plane_turn turn;
-    cal_plane_turn_make(&turn_buf.tracker.bins, &turn_buf.level_sums, turn_buf.tilt_max, &turn);
-    assert_int_equal(cal_plane_circle_solve(&turn_buf.level, &turn, &opt, &moved), CAL_OK);
+    assert_int_equal(solve_start(&turn_buf, &turn, &moved), CAL_OK);
     moved.hard_iron_ut.z += 1.0f;
     assert_int_equal(cal_plane_deck_refine(&turn_buf.mag, &turn_buf.dip, &turn, 0,
                                            sqrtf(turn_buf.tilt_sq / (float)turn_buf.n), turn_buf.tilt_max, 2.0f,
