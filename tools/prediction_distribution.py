@@ -31,8 +31,9 @@ JSON line per case (the case's parameters, the RESULT fields, measured level / t
 for studying which cases fall outside.
 
 --max-under K: also count the cases measured > 3x the figure and > 1 deg (an under-prediction
-no band tolerates) and the OK results the replay could not finish (e.g. SAVE refused the
-record); exit 1 when more than K of the first or any of the second.
+no band tolerates) and the replays that ended without a FAIL RESULT and without a judged OK
+(an OK that SAVE refused, a crash before any RESULT); exit 1 when more than K of the first
+or any of the second.
 
 Exit 1 when --min-share is given and not met.
 """
@@ -233,13 +234,13 @@ def main():
     ap.add_argument("--min-share", type=float)
     ap.add_argument("--max-under", type=int,
                     help="exit 1 when more cases than this are measured > 3x the figure and > 1 deg, or "
-                         "any OK result could not be finished (saved)")
+                         "any replay ended without a FAIL RESULT or a judged OK")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
     rng = random.Random(a.seed)
     ratios, inside, refused = [], 0, 0
     inside_measured, with_assumed = 0, 0
-    under, unsaved = 0, 0
+    under, unfinished = 0, 0
     details = open(a.details, "w") if a.details else None
     for i in range(a.cases):
         # Plane modes: dip to ±70° (a level turn needs a horizontal field).
@@ -255,7 +256,8 @@ def main():
             pm, res = run_case(a, case, tmp)
         if pm is None:
             refused += 1   # a refused calibration reports no figure to judge
-            unsaved += res.startswith("$PMCL,CAL,RESULT,OK,")   # an OK the replay could not finish
+            # Not a refusal: an OK the replay could not finish (SAVE refused it), or no RESULT.
+            unfinished += not res.startswith("$PMCL,CAL,RESULT,FAIL,")
             if details:
                 details.write(json.dumps(dict(case, index=i, refused=True, result=res.strip())) + "\n")
             if not a.json:
@@ -293,6 +295,8 @@ def main():
                "inside_share_measured_part": inside_measured / with_assumed if with_assumed else None,
                "ratio_p5": q(0.05), "ratio_median": q(0.5), "ratio_p95": q(0.95),
                "ratio_min": srt[0] if srt else float("nan"), "ratio_max": srt[-1] if srt else float("nan")}
+    if a.max_under is not None:
+        summary.update(under=under, unfinished=unfinished)
     print(json.dumps(summary) if a.json else
           f"{judged} judged, {refused} refused: {100 * share:.1f} % inside 0.5-1.5x (+0.02 deg); measured/predicted "
           f"ratio min {summary['ratio_min']:.2f}, 5 % {summary['ratio_p5']:.2f}, median {summary['ratio_median']:.2f}, "
@@ -300,8 +304,10 @@ def main():
           + (f"; measured part alone (figure less the assumed): {100 * summary['inside_share_measured_part']:.1f} % inside"
              if with_assumed else ""))
     if a.max_under is not None:
-        print(f"{under} measured > 3x the figure and > 1 deg; {unsaved} OK results not finished (saved)")
-        if under > a.max_under or unsaved:
+        if not a.json:
+            print(f"{under} measured > 3x the figure and > 1 deg; {unfinished} replays unfinished "
+                  "(no FAIL RESULT, no judged OK)")
+        if under > a.max_under or unfinished:
             return 1
     if a.min_share is not None and share < a.min_share:
         return 1

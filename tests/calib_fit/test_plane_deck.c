@@ -457,7 +457,8 @@ static double max_heading_difference_deg(const struct synth_distortion *d, const
 /* A deck that barely tilts (±2° roll, ±1° pitch, 65° of dip) cannot determine hz, and with
  * no field expected it is held at 0, whatever the installation has (20 µT here, with 25 µT
  * horizontally). The figure then assumes hz of the horizontal hard iron's size per axis
- * (17.7 µT; cal_plane_deck.h): the assumed part is that size times hz's heading effect
+ * (17.7 µT from the true iron, 16.7 µT as fitted beside the wrong hz; cal_plane_deck.h): the
+ * assumed part is that size times hz's heading effect
  * from the covariance. Re-solving with the held value moved by 1 µT measures the effect
  * independently, here along this turn's path (no roll estimate of hz, so F follows the
  * held value; the firmware starts from the roll's hz): within 20 %. The error at the

@@ -332,6 +332,11 @@ add_test(NAME replay_prediction_distribution_calm_deck
             --mode PLANE_DECK --iron symmetric --seed 5 --cases 24 --deck-amp 2.5 --deck-pitch-ratio 0.5
             --eval-holds own --judge within --max-under 0)
 set_tests_properties(replay_prediction_distribution_calm_deck PROPERTIES TIMEOUT 300)
+# One of those turns pinned: its bias correction and the correction's first step both run
+# far off, so no figure can be had: refused NUMERICAL. Before: OK with a figure beyond 180°
+# that SAVE refused; with the first step's shift but no refusal: OK with 169°.
+replay_test(replay_cal_plane_deck_calm_unbounded --scenario ${SCN}/plane_deck_calm25.scn
+    --session PLANE_CIRCLE:0:2:FAIL-NUMERICAL --expect-reply "$PMCL,CAL,HINT,")
 
 # Issue 10's table, the high-dip case: dip 76°, 0.8 mg of accelerometer offset left after
 # the factory correction. The accelerometer dominates here (tilt error × tan dip): the

@@ -115,7 +115,8 @@ struct cal_deck_info {
  * measure, √((hx² + hy²)/2), at least CAL_DECK_HZ_ASSUMED_MIN_UT. Its heading effect is
  * reported as the figure's assumed part, like the level turn's rotation
  * (cal_plane_predict.h): the linear response of the prediction's covariance to hz (the
- * other terms' regression on it, with the weak priors of the prediction and F as fitted;
+ * other terms' regression on it, with the weak priors of the prediction and F fixed at the
+ * start's value;
  * a model of how the held value moves them, not a re-solve: on simulated calm decks the
  * error is 1.2× that response times the true hz, median of 50 turns); the covariance
  * then keeps only the terms' variance given hz. */
