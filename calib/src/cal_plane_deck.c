@@ -426,7 +426,8 @@ static int start(struct cal_plane_deck_work *w)
     struct cal_result *io = w->io;
     const float horiz0 = io->quality.field_ut;
     /* hz from the roll when the turn gave one (a vertical hard iron of the field's size
-     * otherwise costs Gauss–Newton several halved steps); the prior stays io's. */
+     * otherwise costs Gauss–Newton several halved steps); the prior stays io's (a held hz:
+     * hold_decision). */
     const float hz_start = (w->turn.hz_roll_ut != 0.0f) ? w->turn.hz_roll_ut : io->hard_iron_ut.z;
     const vec3f_t h_start_carrier_ut = vec3f(io->hard_iron_ut.x, io->hard_iron_ut.y, hz_start);
     /* The mean levelled vertical of m − h over the turn: Σ gᵀm/n − ḡᵀh (cal_plane_turn.h). */
@@ -759,6 +760,13 @@ static int hold_decision(struct cal_plane_deck_work *w)
     info->hz_std_ut = sd[T_HZ] * p->s;
     if (!determined(sd[T_HZ], p->s, horiz0)) {
         p->prior_w[T_HZ] = HOLD_WEIGHT;
+        if (info->hz_source == CAL_DECK_HZ_ZERO && w->turn.hz_roll_ut != 0.0f) {
+            /* No field expected: held at the roll's estimate (the data's own,
+             * cal_plane_turn.hz_roll_ut) rather than 0; the figure assumes its error as it
+             * would 0's. The weak prior of the free run stays io's. */
+            p->prior[T_HZ] = w->turn.hz_roll_ut / p->s;
+            info->hz_source = CAL_DECK_HZ_ROLL;
+        }
         hold = 1;
     } else {
         info->hz_source = CAL_DECK_HZ_FITTED;
@@ -1049,8 +1057,9 @@ __attribute__((noinline)) int cal_plane_deck_predict_begin(struct cal_plane_deck
     w->ss = 0.0f;
     w->shift_max_deg = 0.0f;
     w->hz_assumed_max_deg = 0.0f;
-    /* hz held at an uninformed 0: its assumed size, in θ's units (cal_plane_deck.h). */
-    w->hz_assumed_sigma = (w->info->used && w->info->hz_source == CAL_DECK_HZ_ZERO)
+    /* hz held without an expected field: its assumed error, in θ's units (cal_plane_deck.h). */
+    w->hz_assumed_sigma = (w->info->used && (w->info->hz_source == CAL_DECK_HZ_ZERO ||
+                                             w->info->hz_source == CAL_DECK_HZ_ROLL))
                               ? cal_deck_hz_assumed_ut(h) / w->p.s
                               : 0.0f;
     w->count = 0;
@@ -1084,8 +1093,8 @@ void cal_plane_deck_heading_gradient(const struct cal_plane_deck_problem *p, con
     }
 }
 
-/* hz held at an uninformed 0 (cal_plane_deck.h): its error is the installation's hz, not
- * the data's standard error, so the term leaves the covariance's share: var becomes the
+/* hz held without an expected field (cal_plane_deck.h): its error is not the data's
+ * standard error, so the term leaves the covariance's share: var becomes the
  * variance given hz, and hz's whole effect, the total derivative gᵀC·e_z / C_zz (hz's own
  * and the other terms' regression on it), times the assumed size sigma, goes to the
  * assumed part's largest. cov: the packed covariance; grad: the heading gradient (deg). */

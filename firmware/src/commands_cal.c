@@ -119,12 +119,12 @@ static void cal_send_result(struct app *app)
         /* What the turn determined (rolling deck, docs/protocol.md): hz source, how many
          * of the 5 vertical soft-iron couplings, the rotation about the vertical, RMS and
          * largest tilt of the turn. */
-        static const char *const hz_names[] = {"ZERO", "WMM", "FIT"};
+        static const char *const hz_names[] = {"ZERO", "WMM", "FIT", "ROLL"};
         const struct cal_deck_info *d = &s->deck;
         unsigned hz = (unsigned)d->hz_source;
         reply_begin(&r, "CAL");
         reply_field(&r, "TERMS");
-        reply_field(&r, hz < 3u ? hz_names[hz] : "ZERO");
+        reply_field(&r, hz < sizeof hz_names / sizeof hz_names[0] ? hz_names[hz] : "ZERO");
         reply_field_uint(&r, (uint32_t)(d->couplings_fitted < 0 ? 0 : d->couplings_fitted));
         reply_field(&r, d->rotation_fitted ? "ROT" : "NOROT");
         field_or_zero(&r, d->tilt_rms_deg, 90.0f, 1);

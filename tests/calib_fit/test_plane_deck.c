@@ -517,6 +517,49 @@ static void held_hz_is_in_the_assumed_part(void **state)
     deck_noise_ut = 0.03;
 }
 
+/* The same turn when the roll gave an estimate of hz (here 3 µT off the true 20 µT): with no
+ * field expected the estimate is the held value (TERMS ROLL), not 0. The error shrinks
+ * with the held value's error, the figure still carries the assumed part, and it bounds
+ * the error. */
+static void held_hz_at_the_roll_estimate(void **state)
+{
+    (void)state;
+    struct synth_distortion d;
+    deck_dip_deg = 65.0;
+    deck_noise_ut = 0.1;
+    deck_distortion(&d, 0.0);
+    d.h[0] = -20.0;
+    d.h[1] = 15.0;
+    d.h[2] = 20.0;
+    deck_turn(&d, 2.0, 1.0, 0.0, 31, &turn_buf);
+    struct cal_result at_zero, at_roll;
+    struct cal_deck_info info_zero, info_roll;
+    assert_int_equal(solve_turn(&turn_buf, &at_zero, &info_zero), CAL_OK);
+    assert_int_equal(info_zero.hz_source, CAL_DECK_HZ_ZERO);   /* no estimate: 0 */
+    struct cal_plane_turn turn;
+    assert_int_equal(solve_start(&turn_buf, &turn, &at_roll), CAL_OK);
+    turn.hz_roll_ut = 23.0f;
+    assert_int_equal(cal_plane_deck_refine(&turn_buf.mag, &turn_buf.dip, &turn, 0,
+                                           sqrtf(turn_buf.tilt_sq / (float)turn_buf.n), turn_buf.tilt_max, 2.0f,
+                                           45.0f, &at_roll, &info_roll),
+                     CAL_OK);
+    assert_int_equal(info_roll.hz_source, CAL_DECK_HZ_ROLL);
+    assert_float_equal(at_roll.hard_iron_ut.z, 23.0f, 0.1f);   /* held there */
+    const double tilt = turn_buf.tilt_max;
+    const double err_zero = max_error_deg(&d, &at_zero.params, tilt);
+    const double err_roll = max_error_deg(&d, &at_roll.params, tilt);
+    const float reported = hypotf(cal_plane_predict_max_deg(info_roll.heading_sigma_deg, &at_roll.params.a, 0.0f,
+                                                            info_roll.rotation_fitted, 1),
+                                  info_roll.hz_assumed_deg);
+    printf("deck ±2/±1, dip 65, hz 20: held at 0 error %.3f, at the roll's 23 error %.3f (figure %.3f, "
+           "assumed %.3f)\n", err_zero, err_roll, (double)reported, (double)info_roll.hz_assumed_deg);
+    assert_true(err_roll < 0.5 * err_zero);
+    assert_true(info_roll.hz_assumed_deg > 0.0f);
+    assert_true(err_roll <= 1.5 * reported + 0.02);
+    deck_dip_deg = 45.6;
+    deck_noise_ut = 0.03;
+}
+
 /* The correction's guard, on constructed solutions: a small correction that keeps W
  * positive definite passes; one that did not converge, a large one (W or h), one whose W
  * turns an axis over, and one with invalid parameters are refused. */
@@ -650,6 +693,7 @@ int main(void)
         cmocka_unit_test(debias_converges_under_rounding),
         cmocka_unit_test(heading_gradient_matches_differences),
         cmocka_unit_test(held_hz_is_in_the_assumed_part),
+        cmocka_unit_test(held_hz_at_the_roll_estimate),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -35,6 +35,8 @@ def test_parsers_take_the_protocol_forms_and_reject_the_rest():
     for bad in ("PMCL,CAL,TERMS,FIT,5,ROT", "PMCL,CAL,TERMS,GUESS,5,ROT,1,2", "PMCL,CAL,TERMS,FIT,5,SPIN,1,2",
                 "PMCL,CAL,TERMS,FIT,five,ROT,1,2"):
         assert device.parse_terms(bad.split(","))["vertical_hard_iron"] == "UNREADABLE", bad
+    roll = device.parse_terms("PMCL,CAL,TERMS,ROLL,2,NOROT,1.2,2.5".split(","))
+    assert roll["vertical_hard_iron"] == "ROLL" and "roll estimate" in device.describe_terms(roll)
     assert "UNREADABLE" not in device.describe_terms(t) and "unreadable" in device.describe_terms(
         device.parse_terms(["PMCL", "CAL", "TERMS"]))
 

@@ -44,7 +44,7 @@ def parse_terms(fields):
     vals = fields[3:]
     if len(vals) >= 5:
         couplings, rms, mx = nmea.num(vals[1]), nmea.num(vals[3]), nmea.num(vals[4])
-        if (vals[0] in ("FIT", "WMM", "ZERO") and vals[2] in ("ROT", "NOROT")
+        if (vals[0] in _HZ and vals[2] in ("ROT", "NOROT")
                 and None not in (couplings, rms, mx)):
             return {"vertical_hard_iron": vals[0], "couplings": int(couplings),
                     "rotation": vals[2], "tilt_rms_deg": rms, "tilt_max_deg": mx}
@@ -62,7 +62,8 @@ def describe_acc_share(acc):
 
 
 _HZ = {"FIT": "determined by the turn's tilts", "WMM": "from the expected field (WMM)",
-       "ZERO": "not determined, kept at 0"}
+       "ZERO": "not determined, kept at 0",
+       "ROLL": "not determined, kept at the turn's roll estimate"}
 
 
 def describe_terms(t):

@@ -22,7 +22,8 @@
  * Gauss–Newton from the 2-D solution, each block weighted by its own residual RMS, a weak
  * prior on the vertical terms; every step is a Givens QR of the rows (no normal equations),
  * the Jacobian analytic (R·∂c/∂θ). hz starts from the roll's estimate when the turn gave
- * one (cal_plane_turn.hz_roll_ut; its prior stays io's). A run stops when its step was
+ * one (cal_plane_turn.hz_roll_ut; its prior stays io's, and an hz held without an
+ * expected field is held at that estimate). A run stops when its step was
  * within 0.25 of the parameters' standard errors, or, after a step under 10 σ, the next
  * one would be (measured from the gradient at θ, with the weights the next iteration would
  * take, and the step's own triangle, without a fold; that step is then taken); a plain
@@ -31,8 +32,8 @@
  * Observability: a term is "determined" when the data alone (without the prior) fix it
  * well enough that its error would move the heading at CAL_DECK_EVAL_TILT_DEG of tilt by
  * less than CAL_DECK_TERM_MAX_DEG. Terms that are not determined are held at their prior
- * (hz: the value from the expected vertical field, or 0; couplings: 0, W33 = 1) and the
- * solve is repeated; the result says which were fitted. (The rotation's test is its own
+ * (hz: the value from the expected vertical field, else the roll's estimate, else 0;
+ * couplings: 0, W33 = 1) and the solve is repeated; the result says which were fitted. (The rotation's test is its own
  * standard error, the heading offset it would leave, against CAL_DECK_TERM_MAX_DEG.)
  *
  * Frames: carrier frame in and out (as cal_plane.h).
@@ -88,6 +89,8 @@ enum cal_deck_hz {
     CAL_DECK_HZ_ZERO = 0,      /* not determined, no expected field: 0 */
     CAL_DECK_HZ_EXPECTED = 1,  /* not determined: from the expected vertical field */
     CAL_DECK_HZ_FITTED = 2,    /* determined by the tilts of the turn */
+    CAL_DECK_HZ_ROLL = 3,      /* not determined, no expected field: the roll's estimate
+                                * (cal_deck_hz_est, the turn's hz_roll_ut) */
 };
 
 struct cal_deck_info {
@@ -105,23 +108,26 @@ struct cal_deck_info {
                                * and the bias-corrected solution over the test attitudes */
     int debiased;             /* 1: the noise bias was removed (below); 0: the plain
                                * least-squares solution (the correction failed a guard) */
-    float hz_assumed_deg;     /* hz held at an uninformed 0: the largest heading error its
-                               * assumed size leaves over the test attitudes (below); 0
-                               * otherwise */
+    float hz_assumed_deg;     /* hz held without an expected field (ZERO, ROLL): the largest
+                               * heading error its assumed error leaves over the test
+                               * attitudes (below); 0 otherwise */
 };
-/* hz held at an uninformed 0 (no field expected, the tilts too small to determine it): its
- * error is whatever vertical hard iron the installation has, which no data here measure.
- * The figure assumes it is the size of the horizontal hard iron per axis the turn did
- * measure, √((hx² + hy²)/2), at least CAL_DECK_HZ_ASSUMED_MIN_UT. Its heading effect is
+/* hz held without an expected field (the tilts too small to determine it): at the roll's
+ * running estimate when the turn gave one (CAL_DECK_HZ_ROLL), else at 0 (ZERO). Either
+ * way its error is not measured by the fit: 0 is off by the installation's whole hz, and
+ * the roll's estimate, a sample-to-sample regression on small tilt changes, by 4 µT
+ * (median) on ±2.5° turns, with outliers beyond 40 µT. The figure assumes an error of the
+ * size of the horizontal hard iron per axis the turn did measure, √((hx² + hy²)/2), at
+ * least CAL_DECK_HZ_ASSUMED_MIN_UT. Its heading effect is
  * reported as the figure's assumed part, like the level turn's rotation
  * (cal_plane_predict.h): the linear response of the prediction's covariance to hz (the
  * other terms' regression on it, with the weak priors of the prediction and F fixed at the
  * start's value;
- * a model of how the held value moves them, not a re-solve: on simulated calm decks the
- * error is 1.2× that response times the true hz, median of 50 turns); the covariance
- * then keeps only the terms' variance given hz. */
+ * a model of how the held value moves them, not a re-solve: on simulated calm decks held
+ * at 0 the error is 1.2× that response times the true hz, median of 50 turns); the
+ * covariance then keeps only the terms' variance given hz. */
 #define CAL_DECK_HZ_ASSUMED_MIN_UT 5.0f
-/* The assumed size (µT) of an uninformed vertical hard iron, from the fitted h (carrier). */
+/* The assumed error (µT) of a held hz without an expected field, from the fitted h (carrier). */
 float cal_deck_hz_assumed_ut(vec3f_t h_carrier_ut);
 /* The errors-in-variables bias, and its removal. The field noise enters both blocks'
  * residuals through W: the dip rows' gᵀ·W·(m − h) through the vertical row W₃ (variance
@@ -259,8 +265,8 @@ struct cal_plane_deck_work {
                                          * correction, the shift's alternative when the run
                                          * went far off */
     int bias_unknown;                   /* 1: that first step went far off too: refused */
-    /* hz held at an uninformed 0: its assumed size (θ's units; 0: not held so) and the
-     * largest heading error it leaves over the test attitudes (deg). */
+    /* hz held without an expected field: its assumed error (θ's units; 0: not held so)
+     * and the largest heading error it leaves over the test attitudes (deg). */
     float hz_assumed_sigma, hz_assumed_max_deg;
     /* The triangle being built; once inverted, the covariance (packed upper triangle) and
      * W⁻¹ for the prediction's test attitudes. */
