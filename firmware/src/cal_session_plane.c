@@ -263,7 +263,7 @@ enum cal_reason session_plane_finish(struct cal_session *s, const struct compass
             float r = cal_plane_reading_sigma_deg(q->residual_rms_ut, q->field_ut, circle_samples_per_reading(s));
             fit_deg = isfinite(r) ? hypotf(fit_deg, r) : fit_deg;
         }
-        /* A deck's vertical hard iron held at an uninformed 0 is assumed too (cal_plane_deck.h). */
+        /* A deck's vertical hard iron held without an expected field is assumed too (cal_plane_deck.h). */
         const float hz_deg = deck ? s->deck.hz_assumed_deg : 0.0f;
         q->heading_error_max_deg = hypotf(cal_plane_predict_max_deg(fit_deg, &s->result.params.a, gap,
                                                                     deck && s->deck.rotation_fitted, deck),

@@ -7,7 +7,7 @@
  *                                     <heading err deg>,<field µT>,<ROT|NOROT>,
  *                                     <ALL_ATTITUDES|HARD_IRON_ONLY|LEVEL_ONLY>
  *                                     [,<assumed deg>: LEVEL_ONLY only]
- *                                     (PLANE_CIRCLE OK: then $PMCL,CAL,TERMS,<FIT|WMM|ZERO>,
+ *                                     (PLANE_CIRCLE OK: then $PMCL,CAL,TERMS,<FIT|WMM|ROLL|ZERO>,
  *                                     <couplings 0-5>,<ROT|NOROT>,<tilt RMS deg>,<tilt max deg>)
  *                                     or $PMCL,CAL,RESULT,FAIL,<reason>,<points>,<rms µT>,
  *                                     <coverage %>,<heading err deg>, then $PMCL,CAL,HINT,<advice>

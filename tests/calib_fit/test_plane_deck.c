@@ -455,8 +455,8 @@ static double max_heading_difference_deg(const struct synth_distortion *d, const
 }
 
 /* A deck that barely tilts (±2° roll, ±1° pitch, 65° of dip) cannot determine hz, and with
- * no field expected it is held at 0, whatever the installation has (20 µT here, with 25 µT
- * horizontally). The figure then assumes hz of the horizontal hard iron's size per axis
+ * no field expected and no roll estimate (this turn's path) it is held at 0, whatever the
+ * installation has (20 µT here, with 25 µT horizontally). The figure then assumes hz of the horizontal hard iron's size per axis
  * (17.7 µT from the true iron, 16.7 µT as fitted beside the wrong hz; cal_plane_deck.h): the
  * assumed part is that size times hz's heading effect
  * from the covariance. Re-solving with the held value moved by 1 µT measures the effect

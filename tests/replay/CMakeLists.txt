@@ -322,10 +322,10 @@ add_test(NAME replay_prediction_distribution_deck
 set_tests_properties(replay_prediction_distribution_deck PROPERTIES TIMEOUT 300)
 # A calm deck (issue 10 part 2, round six): roll ±2.5°, pitch ±1.25°, judged within the
 # turn's own tilt, symmetric iron (no unseen rotation), 24 cases of seed 5. Too little tilt
-# to determine hz, which is then held at 0 (no field expected): the figure must carry it,
-# and no OK may be one SAVE refuses. Before round six, 2 cases were measured > 3x their
-# figure and > 1° (2.49° against 0.43°) and one OK (a 99.99° figure from a bias correction
-# gone far off) could not be saved; now none.
+# to determine hz, which is then held at the roll's estimate (no field expected): the
+# figure must carry its error, and no OK may be one SAVE refuses. Before round six, 2 cases
+# were measured > 3x their figure and > 1° (2.49° against 0.43°) and one OK (a 99.99°
+# figure from a bias correction gone far off) could not be saved; now none.
 add_test(NAME replay_prediction_distribution_calm_deck
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/prediction_distribution.py
             --sim $<TARGET_FILE:compass-sim> --gen $<TARGET_FILE:scenario-gen> --scenarios ${SCN}
@@ -337,6 +337,10 @@ set_tests_properties(replay_prediction_distribution_calm_deck PROPERTIES TIMEOUT
 # that SAVE refused; with the first step's shift but no refusal: OK with 169°.
 replay_test(replay_cal_plane_deck_calm_unbounded --scenario ${SCN}/plane_deck_calm25.scn
     --session PLANE_CIRCLE:0:2:FAIL-NUMERICAL --expect-reply "$PMCL,CAL,HINT,")
+# Another: hz held at the roll's estimate (TERMS ROLL) calibrates it, 0.08° at level. Held
+# at 0 it contradicted the start the roll had placed: RESIDUAL_TOO_LARGE (59 %).
+replay_test(replay_cal_plane_deck_calm_roll_hz --scenario ${SCN}/plane_deck_calm25_roll.scn
+    --session PLANE_CIRCLE:0:2 --eval-from 62 --max-heading 0.3 --expect-reply "$PMCL,CAL,TERMS,ROLL,")
 
 # Issue 10's table, the high-dip case: dip 76°, 0.8 mg of accelerometer offset left after
 # the factory correction. The accelerometer dominates here (tilt error × tan dip): the

@@ -22,8 +22,8 @@
  * Gauss–Newton from the 2-D solution, each block weighted by its own residual RMS, a weak
  * prior on the vertical terms; every step is a Givens QR of the rows (no normal equations),
  * the Jacobian analytic (R·∂c/∂θ). hz starts from the roll's estimate when the turn gave
- * one (cal_plane_turn.hz_roll_ut; its prior stays io's, and an hz held without an
- * expected field is held at that estimate). A run stops when its step was
+ * one (cal_plane_turn.hz_roll_ut; the free run's prior stays io's, and an hz held without
+ * an expected field is held at that estimate). A run stops when its step was
  * within 0.25 of the parameters' standard errors, or, after a step under 10 σ, the next
  * one would be (measured from the gradient at θ, with the weights the next iteration would
  * take, and the step's own triangle, without a fold; that step is then taken); a plain
