@@ -454,6 +454,27 @@ static double max_heading_difference_deg(const struct synth_distortion *d, const
     return worst;
 }
 
+/* The calm deck of the held-hz tests: ±2° roll, ±1° pitch, 65° of dip, 100 nT, hz 20 µT
+ * with 25 µT horizontally (into turn_buf). */
+static void calm_turn(struct synth_distortion *d)
+{
+    deck_dip_deg = 65.0;
+    deck_noise_ut = 0.1;
+    deck_distortion(d, 0.0);
+    d->h[0] = -20.0;
+    d->h[1] = 15.0;
+    d->h[2] = 20.0;
+    deck_turn(d, 2.0, 1.0, 0.0, 31, &turn_buf);
+}
+
+/* The deck fit of turn_buf from a given 2-D start (res) and turn, no field expected. */
+static enum cal_reason refine_calm_turn(const struct cal_plane_turn *turn, struct cal_result *res,
+                                        struct cal_deck_info *info)
+{
+    return cal_plane_deck_refine(&turn_buf.mag, &turn_buf.dip, turn, 0, sqrtf(turn_buf.tilt_sq / (float)turn_buf.n),
+                                 turn_buf.tilt_max, 2.0f, 45.0f, res, info);
+}
+
 /* A deck that barely tilts (±2° roll, ±1° pitch, 65° of dip) cannot determine hz, and with
  * no field expected and no roll estimate (this turn's path) it is held at 0, whatever the
  * installation has (20 µT here, with 25 µT horizontally). The figure then assumes hz of the horizontal hard iron's size per axis
@@ -468,13 +489,7 @@ static void held_hz_is_in_the_assumed_part(void **state)
 {
     (void)state;
     struct synth_distortion d;
-    deck_dip_deg = 65.0;
-    deck_noise_ut = 0.1;
-    deck_distortion(&d, 0.0);
-    d.h[0] = -20.0;
-    d.h[1] = 15.0;
-    d.h[2] = 20.0;
-    deck_turn(&d, 2.0, 1.0, 0.0, 31, &turn_buf);
+    calm_turn(&d);
     struct cal_result res, moved;
     struct cal_deck_info info, info_moved;
     assert_int_equal(solve_turn(&turn_buf, &res, &info), CAL_OK);
@@ -491,10 +506,7 @@ static void held_hz_is_in_the_assumed_part(void **state)
     struct cal_plane_turn turn;
     assert_int_equal(solve_start(&turn_buf, &turn, &moved), CAL_OK);
     moved.hard_iron_ut.z += 1.0f;
-    assert_int_equal(cal_plane_deck_refine(&turn_buf.mag, &turn_buf.dip, &turn, 0,
-                                           sqrtf(turn_buf.tilt_sq / (float)turn_buf.n), turn_buf.tilt_max, 2.0f,
-                                           45.0f, &moved, &info_moved),
-                     CAL_OK);
+    assert_int_equal(refine_calm_turn(&turn, &moved, &info_moved), CAL_OK);
     assert_int_equal(info_moved.rotation_fitted, info.rotation_fitted);
     assert_int_equal(info_moved.couplings_fitted, info.couplings_fitted);
     assert_float_equal(moved.hard_iron_ut.z, res.hard_iron_ut.z + 1.0f, 0.05f);
@@ -525,13 +537,7 @@ static void held_hz_at_the_roll_estimate(void **state)
 {
     (void)state;
     struct synth_distortion d;
-    deck_dip_deg = 65.0;
-    deck_noise_ut = 0.1;
-    deck_distortion(&d, 0.0);
-    d.h[0] = -20.0;
-    d.h[1] = 15.0;
-    d.h[2] = 20.0;
-    deck_turn(&d, 2.0, 1.0, 0.0, 31, &turn_buf);
+    calm_turn(&d);
     struct cal_result at_zero, at_roll;
     struct cal_deck_info info_zero, info_roll;
     assert_int_equal(solve_turn(&turn_buf, &at_zero, &info_zero), CAL_OK);
@@ -539,10 +545,7 @@ static void held_hz_at_the_roll_estimate(void **state)
     struct cal_plane_turn turn;
     assert_int_equal(solve_start(&turn_buf, &turn, &at_roll), CAL_OK);
     turn.hz_roll_ut = 23.0f;
-    assert_int_equal(cal_plane_deck_refine(&turn_buf.mag, &turn_buf.dip, &turn, 0,
-                                           sqrtf(turn_buf.tilt_sq / (float)turn_buf.n), turn_buf.tilt_max, 2.0f,
-                                           45.0f, &at_roll, &info_roll),
-                     CAL_OK);
+    assert_int_equal(refine_calm_turn(&turn, &at_roll, &info_roll), CAL_OK);
     assert_int_equal(info_roll.hz_source, CAL_DECK_HZ_ROLL);
     assert_float_equal(at_roll.hard_iron_ut.z, 23.0f, 0.1f);   /* held there */
     const double tilt = turn_buf.tilt_max;
