@@ -1100,9 +1100,10 @@ void cal_plane_deck_heading_gradient(const struct cal_plane_deck_problem *p, con
  * assumed part's largest. cov: the packed covariance; grad: the heading gradient (deg). */
 static void held_hz_split(const float *cov, const float *grad, float sigma, float *var, float *assumed_max_deg)
 {
+    _Static_assert(T_HZ == NP - 1, "hz is the last parameter: its column is (i, T_HZ), i <= T_HZ");
     float gc = 0.0f;
     for (int i = 0; i < NP; i++) {
-        gc += grad[i] * cov[(i <= T_HZ) ? linalg_tri_index(NP, i, T_HZ) : linalg_tri_index(NP, T_HZ, i)];
+        gc += grad[i] * cov[linalg_tri_index(NP, i, T_HZ)];
     }
     const float czz = cov[linalg_tri_index(NP, T_HZ, T_HZ)];
     if (!(czz > 0.0f)) {

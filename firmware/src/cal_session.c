@@ -313,8 +313,8 @@ void cal_session_reference_finish(struct cal_session *s)
         r->dip_deg = isfinite(q->dip_deg) ? q->dip_deg : 0.0f;
     }
     if (q->reason == CAL_OK && !onsite_record_valid(r)) {
-        /* An OK result is one SAVE can store: a figure or a reference the boot check would
-         * refuse (a non-finite or > 180° figure) ends the session here, not at SAVE. */
+        /* An OK result is one SAVE can store: a result the boot check would refuse (a
+         * figure beyond 180°, a field of 200 µT or more) ends the session here, not at SAVE. */
         s->result.quality.reason = CAL_FAIL_NUMERICAL;
     }
 }

@@ -443,11 +443,11 @@ static double max_heading_difference_deg(const struct synth_distortion *d, const
             synth_euler_to_c(30.0 * k, att[a][0], att[a][1], c);
             synth_body(d, c, b, g);
             synth_measure(d, b, 0.0, NULL, m);
-            const vec3f_t mf = vec3f((float)m[0], (float)m[1], (float)m[2]);
-            const vec3f_t gf = vec3f((float)g[0], (float)g[1], (float)g[2]);
+            const vec3f_t mag_carrier_ut = vec3f((float)m[0], (float)m[1], (float)m[2]);
+            const vec3f_t acc_carrier_g = vec3f((float)g[0], (float)g[1], (float)g[2]);
             struct attitude o1, o2;
-            attitude_compute(gf, onsite_apply(p1, mf), &o1);
-            attitude_compute(gf, onsite_apply(p2, mf), &o2);
+            attitude_compute(acc_carrier_g, onsite_apply(p1, mag_carrier_ut), &o1);
+            attitude_compute(acc_carrier_g, onsite_apply(p2, mag_carrier_ut), &o2);
             worst = fmax(worst, fabs(synth_angle_diff_deg(o1.heading_deg, o2.heading_deg)));
         }
     }
@@ -497,8 +497,9 @@ static void held_hz_is_in_the_assumed_part(void **state)
     assert_int_equal(info.hz_source, CAL_DECK_HZ_ZERO);
     assert_true(fabsf(res.hard_iron_ut.z) < 0.1f);   /* held at 0 (by a stiff prior) */
     const float assumed_ut = cal_deck_hz_assumed_ut(res.hard_iron_ut);
-    const vec3f_t hf = res.hard_iron_ut;
-    assert_float_equal(assumed_ut, sqrtf(0.5f * (hf.x * hf.x + hf.y * hf.y)), 1e-4f);
+    const vec3f_t h_carrier_ut = res.hard_iron_ut;
+    assert_float_equal(assumed_ut, sqrtf(0.5f * (h_carrier_ut.x * h_carrier_ut.x + h_carrier_ut.y * h_carrier_ut.y)),
+                       1e-4f);
     assert_true(fabsf(assumed_ut - 17.7f) < 2.0f);   /* √((20² + 15²)/2), as fitted beside a wrong hz */
     assert_float_equal(cal_deck_hz_assumed_ut(vec3f(1.0f, -2.0f, 30.0f)), CAL_DECK_HZ_ASSUMED_MIN_UT, 0.0f);
     assert_float_equal(cal_deck_hz_assumed_ut(vec3f(NAN, 0.0f, 0.0f)), CAL_DECK_HZ_ASSUMED_MIN_UT, 0.0f);

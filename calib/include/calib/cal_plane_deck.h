@@ -33,8 +33,9 @@
  * well enough that its error would move the heading at CAL_DECK_EVAL_TILT_DEG of tilt by
  * less than CAL_DECK_TERM_MAX_DEG. Terms that are not determined are held at their prior
  * (hz: the value from the expected vertical field, else the roll's estimate, else 0;
- * couplings: 0, W33 = 1) and the solve is repeated; the result says which were fitted. (The rotation's test is its own
- * standard error, the heading offset it would leave, against CAL_DECK_TERM_MAX_DEG.)
+ * couplings: 0, W33 = 1) and the solve is repeated; the result says which were fitted.
+ * (The rotation's test is its own standard error, the heading offset it would leave,
+ * against CAL_DECK_TERM_MAX_DEG.)
  *
  * Frames: carrier frame in and out (as cal_plane.h).
  */
@@ -118,14 +119,13 @@ struct cal_deck_info {
  * the roll's estimate, a sample-to-sample regression on small tilt changes, by 4 µT
  * (median) on ±2.5° turns, with outliers beyond 40 µT. The figure assumes an error of the
  * size of the horizontal hard iron per axis the turn did measure, √((hx² + hy²)/2), at
- * least CAL_DECK_HZ_ASSUMED_MIN_UT. Its heading effect is
- * reported as the figure's assumed part, like the level turn's rotation
- * (cal_plane_predict.h): the linear response of the prediction's covariance to hz (the
- * other terms' regression on it, with the weak priors of the prediction and F fixed at the
- * start's value;
- * a model of how the held value moves them, not a re-solve: on simulated calm decks held
- * at 0 the error is 1.2× that response times the true hz, median of 50 turns); the
- * covariance then keeps only the terms' variance given hz. */
+ * least CAL_DECK_HZ_ASSUMED_MIN_UT. Its heading effect is reported as the figure's
+ * assumed part, like the level turn's rotation (cal_plane_predict.h): the linear response
+ * of the prediction's covariance to hz (the other terms' regression on it, with the weak
+ * priors of the prediction and F fixed at the start's value; a model of how the held
+ * value moves them, not a re-solve: on simulated calm decks held at 0 the error is 1.2×
+ * that response times the true hz, median of 50 turns); the covariance then keeps only
+ * the terms' variance given hz. */
 #define CAL_DECK_HZ_ASSUMED_MIN_UT 5.0f
 /* The assumed error (µT) of a held hz without an expected field, from the fitted h (carrier). */
 float cal_deck_hz_assumed_ut(vec3f_t h_carrier_ut);
@@ -155,8 +155,8 @@ float cal_deck_hz_assumed_ut(vec3f_t h_carrier_ut);
  * converged nor stayed small, a run gone far off, is replaced there by the run's first
  * step, θ + C·v; when that is not small either, the bias is not known and the turn is
  * refused NUMERICAL: the tilts were too weak for the fit, and any figure would be a
- * guess). Not applied, the whole bias s is a
- * systematic shift, in quadrature with the max figure: the 1-σ figure becomes
+ * guess). Not applied, the whole bias s is a systematic shift, in quadrature with the max
+ * figure: the 1-σ figure becomes
  * √(σ² + (s / CAL_PLANE_DECK_MAX_FACTOR)²). Applied, nothing is left of it to first order,
  * and no term is added (a quarter of s put more cases over-predicted than it covered). */
 #define CAL_DECK_DEBIAS_MAX_REL 0.25f
