@@ -419,6 +419,79 @@ static enum cal_reason work_fail(struct cal_plane_deck_work *w, enum cal_reason 
     return w->why;
 }
 
+/* The start's vertical row from the dip rows. With the 2-D solution's horizontal rows and
+ * hx, hy held, the dip block T·c(θ) is linear in x = (sd·W31, sd·W32, sd·W33, k3), k3 =
+ * W₃·(c0 − h) (dip_coeffs): a 4-term least squares, and hz follows from k3. A tilted turn
+ * whose vertical soft iron is far from 1, or whose hz is far from the roll's estimate,
+ * otherwise spends its first Gauss–Newton folds (halved steps) getting there. Taken only
+ * when this solve itself determines W33 and hz by the deck's own test (determined(), its
+ * standard errors conditional on the held terms): a turn that barely tilts puts them far
+ * off (round five: 29° of error at ±1.5°) and keeps the default start. F follows the new
+ * W33 and hz (as the default start's follows its own); hold_decision puts the default F
+ * back when the fit holds hz or W33 after all. Returns 1 when taken (t and F changed). */
+static int dip_rows_start(struct cal_plane_deck_problem *p, float *t, const struct cal_plane_turn *turn,
+                          float horiz0)
+{
+    enum { NC = 5 };
+    static const unsigned char cols[4] = {6, 7, 8, 11};
+    float c[N_DIP], b[N_DIP], tri[NC * (NC + 1) / 2] = {0}, row[NC];
+    t[T_W31] = t[T_W32] = t[T_W33] = 0.0f;   /* W₃ = 0: c's x part is 0 */
+    dip_coeffs(p, t, c, NULL);
+    linalg_tri_mul(p->dip->r, N_DIP, c, b);
+    const float *ri = p->dip->r;   /* row i of T from its diagonal */
+    for (int i = 0; i < N_DIP; i++) {
+        for (int k = 0; k < 4; k++) {
+            row[k] = (i <= cols[k]) ? ri[cols[k] - i] : 0.0f;
+        }
+        row[4] = b[i];
+        linalg_qr_add_row(tri, NC, row);
+        ri += N_DIP - i;
+    }
+    /* R·x = −z; the residual's sum of squares is the last diagonal's square. */
+    float x[4];
+    for (int i = 3; i >= 0; i--) {
+        float a = -tri[linalg_tri_index(NC, i, 4)];
+        for (int k = i + 1; k < 4; k++) {
+            a -= tri[linalg_tri_index(NC, i, k)] * x[k];
+        }
+        x[i] = a / tri[linalg_tri_index(NC, i, i)];
+    }
+    const float sigma = fabsf(tri[linalg_tri_index(NC, 4, 4)]) / sqrtf((float)(p->dip->h.count - 1 - 4));
+    const float sd = p->dip->h.scale_ut;
+    const float w31 = x[0] / sd, w32 = x[1] / sd, w33 = x[2] / sd;
+    const vec3f_t d = vec3f_sub(p->dip->h.centre_ut, vec3f(p->s * t[T_HX], p->s * t[T_HY], 0.0f));
+    const float dz_minus_hz = (x[3] - w31 * d.x - w32 * d.y) / w33;   /* c0z − hz */
+    const float hz_ut = d.z - dz_minus_hz;
+    /* Standard errors of W33 and hz: σ·‖R⁻ᵀ·∂/∂x‖ (forward substitution). */
+    const float g[2][4] = {{0.0f, 0.0f, 1.0f / sd, 0.0f},
+                           {d.x / (w33 * sd), d.y / (w33 * sd), dz_minus_hz / (w33 * sd), -1.0f / w33}};
+    float se[2];
+    for (int m = 0; m < 2; m++) {
+        float u[4];
+        for (int i = 0; i < 4; i++) {
+            float a = g[m][i];
+            for (int k = 0; k < i; k++) {
+                a -= tri[linalg_tri_index(NC, k, i)] * u[k];
+            }
+            u[i] = a / tri[linalg_tri_index(NC, i, i)];
+        }
+        se[m] = sigma * sqrtf(sumsq(u, 4));
+    }
+    if (!(w33 > 0.5f && w33 < 2.0f && fabsf(hz_ut) < ELLIPSOID_MAX_SAMPLE_UT &&
+          determined(se[0], p->field_ut, horiz0) && determined(se[1], 1.0f, horiz0))) {
+        t[T_W33] = 1.0f;
+        return 0;
+    }
+    t[T_W31] = w31;
+    t[T_W32] = w32;
+    t[T_W33] = w33;
+    t[T_HZ] = hz_ut / p->s;
+    const vec3f_t h_ut = vec3f(p->s * t[T_HX], p->s * t[T_HY], hz_ut);
+    const float vz = w33 * (turn->mean_vert_ut - vec3f_dot(turn->mean_down_carrier, h_ut));
+    p->field_ut = sqrtf(horiz0 * horiz0 + vz * vz);
+    return 1;
+}
+
 /* The start: the 2-D solution; F from its horizontal field and the mean vertical; the
  * priors. Returns 0 on failure (work ended). */
 static int start(struct cal_plane_deck_work *w)
@@ -453,6 +526,8 @@ static int start(struct cal_plane_deck_work *w)
     p->prior_w[T_HZ] = 1.0f / PRIOR_SIGMA_HZ;
     p->rot_w = 1.0f / PRIOR_SIGMA_ROT;
     memcpy(w->weak_w, p->prior_w, sizeof w->weak_w);
+    w->field_start_ut = p->field_ut;
+    w->dip_start = dip_rows_start(p, w->t, &w->turn, horiz0);
     w->it = 0;
     w->half = 0;
     return 1;
@@ -779,6 +854,9 @@ static int hold_decision(struct cal_plane_deck_work *w)
             hold = 1;
         }
     }
+    if (w->dip_start && (p->prior_w[T_HZ] >= HOLD_WEIGHT || p->prior_w[T_W33] >= HOLD_WEIGHT)) {
+        p->field_ut = w->field_start_ut;   /* F as the default start has it for those values */
+    }
     if (hold) {
         /* From the prior again for the held terms (the free solve may have wandered). */
         for (int k = 0; k < NP; k++) {
@@ -1015,6 +1093,7 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
         return work_fail(w, why);
     }
     if (w->bias_unknown) {
+        info->bias_unknown = 1;
         return work_fail(w, CAL_FAIL_NUMERICAL);   /* no figure could be had (debias_guard) */
     }
     q->coverage_pct = w->turn.coverage_pct;

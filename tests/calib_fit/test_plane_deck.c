@@ -564,6 +564,104 @@ static void held_hz_at_the_roll_estimate(void **state)
     deck_noise_ut = 0.03;
 }
 
+static void mat_inverse3(const double a[3][3], double inv[3][3]);
+
+/* The deck work after its START stage (the 2-D solution of t, no field expected, the roll's
+ * hz as given). */
+static void deck_started(const struct turn *t, float hz_roll_ut, struct cal_plane_deck_work *w, struct cal_result *res,
+                         struct cal_deck_info *info)
+{
+    struct cal_plane_turn turn;
+    assert_int_equal(solve_start(t, &turn, res), CAL_OK);
+    turn.hz_roll_ut = hz_roll_ut;
+    assert_int_equal(cal_plane_deck_begin(w, &t->mag, &t->dip, &turn, 0, sqrtf(t->tilt_sq / (float)t->n), t->tilt_max,
+                                          2.0f, 45.0f, res, info),
+                     CAL_OK);
+    assert_int_equal(w->phase, CAL_DECK_PHASE_START);
+    assert_int_equal(cal_plane_deck_iterate(w), 1);
+}
+
+/* Stages of a work from where it is to its end (iterate, predict). */
+static int stages_to_end(struct cal_plane_deck_work *w)
+{
+    int n = 0;
+    while (cal_plane_deck_iterate(w)) {
+        n++;
+    }
+    if (cal_plane_deck_finish(w) != CAL_OK) {
+        return -1;
+    }
+    while (cal_plane_deck_predict_begin(w)) {
+        n++;
+    }
+    while (cal_plane_deck_predict(w, CAL_DECK_PREDICT_ATTITUDES)) {
+        n++;
+    }
+    return (cal_plane_deck_end(w) == CAL_OK) ? n : -1;
+}
+
+/* The start's vertical row from the dip rows: on a ±10/±6 turn with a vertical soft iron far
+ * from 1 (0.87) and hz far from the roll's value (20 µT against 5 µT), the 4-term solve puts
+ * W33 and hz near the truth before any Gauss–Newton fold, with F consistent with them, and
+ * the fit then takes fewer stages to the same solution than from the roll's hz and W33 = 1
+ * (cal_plane_deck.c dip_rows_start). A calm turn (±2°), which the dip rows do not pin
+ * down, keeps the default start. */
+static void dip_rows_start_near_the_truth(void **state)
+{
+    (void)state;
+    struct synth_distortion d;
+    deck_distortion(&d, 0.0);
+    d.h[2] = 20.0;
+    d.w[2][2] = d.a[2][2] = 0.87;   /* W (the correction) of the vertical axis; s = W⁻¹ */
+    mat_inverse3(d.a, d.s);
+    deck_turn(&d, 10.0, 6.0, 0.0, 41, &turn_buf);
+    static struct cal_plane_deck_work w;
+    struct cal_result res;
+    struct cal_deck_info info;
+    deck_started(&turn_buf, 5.0f, &w, &res, &info);
+    assert_int_equal(w.dip_start, 1);
+    const float s = w.p.s;
+    const float hz_start_ut = w.t[11] * s;
+    /* W is fixed only up to the scale F sets: compare W33 with the horizontal block's. */
+    const float w33_rel = w.t[8] / sqrtf(w.t[0] * w.t[3] - w.t[1] * w.t[2]);
+    const double w33_rel_true = d.w[2][2] / sqrt(d.w[0][0] * d.w[1][1] - d.w[0][1] * d.w[1][0]);
+    printf("dip-rows start: hz %.3f uT (true 20, roll 5), W33/|W_h|^(1/2) %.4f (true %.4f), F %.3f (default %.3f)\n",
+           (double)hz_start_ut, (double)w33_rel, w33_rel_true, (double)w.p.field_ut, (double)w.field_start_ut);
+    assert_true(fabsf(hz_start_ut - 20.0f) < 1.0f);
+    assert_true(fabs(w33_rel - w33_rel_true) < 0.01);
+    /* F from the same vertical the default start computes, with W33 and hz from the rows. */
+    const float vz = w.t[8] * (w.turn.mean_vert_ut - vec3f_dot(w.turn.mean_down_carrier,
+                                                               vec3f(w.t[9] * s, w.t[10] * s, hz_start_ut)));
+    assert_float_equal(w.p.field_ut, sqrtf(w.horiz0 * w.horiz0 + vz * vz), 1e-3f);
+    const int stages_dip = stages_to_end(&w);
+    assert_true(stages_dip > 0);
+    assert_float_equal(res.hard_iron_ut.z, 20.0f, 0.3f);
+    assert_true(max_error_deg(&d, &res.params, 10.0) < 0.15);
+    /* The same turn from the default start (the 4-term solve's W33 and hz replaced): the
+     * same solution, more stages. */
+    struct cal_result res_default;
+    struct cal_deck_info info_default;
+    deck_started(&turn_buf, 5.0f, &w, &res_default, &info_default);
+    w.dip_start = 0;
+    w.t[6] = w.t[7] = 0.0f;
+    w.t[8] = 1.0f;
+    w.t[11] = 5.0f / s;
+    w.p.field_ut = w.field_start_ut;
+    const int stages_default = stages_to_end(&w);
+    printf("stages to the end: dip-rows start %d, default start %d\n", stages_dip, stages_default);
+    assert_true(stages_default > stages_dip);
+    assert_float_equal(res_default.hard_iron_ut.z, res.hard_iron_ut.z, 0.05f);
+    /* A calm turn: the rows do not determine W33 and hz, the default start stays. */
+    calm_turn(&d);
+    deck_started(&turn_buf, 23.0f, &w, &res, &info);
+    assert_int_equal(w.dip_start, 0);
+    assert_float_equal(w.t[8], 1.0f, 0.0f);
+    assert_float_equal(w.t[11] * w.p.s, 23.0f, 1e-3f);
+    assert_float_equal(w.p.field_ut, w.field_start_ut, 0.0f);
+    deck_dip_deg = 45.6;
+    deck_noise_ut = 0.03;
+}
+
 /* The correction's guard, on constructed solutions: a small correction that keeps W
  * positive definite passes; one that did not converge, a large one (W or h), one whose W
  * turns an axis over, and one with invalid parameters are refused. */
@@ -698,6 +796,7 @@ int main(void)
         cmocka_unit_test(heading_gradient_matches_differences),
         cmocka_unit_test(held_hz_is_in_the_assumed_part),
         cmocka_unit_test(held_hz_at_the_roll_estimate),
+        cmocka_unit_test(dip_rows_start_near_the_truth),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -334,9 +334,11 @@ add_test(NAME replay_prediction_distribution_calm_deck
 set_tests_properties(replay_prediction_distribution_calm_deck PROPERTIES TIMEOUT 300)
 # One of those turns pinned: its bias correction and the correction's first step both run
 # far off, so no figure can be had: refused NUMERICAL. Before: OK with a figure beyond 180°
-# that SAVE refused; with the first step's shift but no refusal: OK with 169°.
+# that SAVE refused; with the first step's shift but no refusal: OK with 169°. Its hint is
+# the calm deck's own: repeating the same calm turn would fail the same way.
 replay_test(replay_cal_plane_deck_calm_unbounded --scenario ${SCN}/plane_deck_calm25.scn
-    --session PLANE_CIRCLE:0:2:FAIL-NUMERICAL --expect-reply "$PMCL,CAL,HINT,")
+    --session PLANE_CIRCLE:0:2:FAIL-NUMERICAL
+    --expect-reply "$PMCL,CAL,HINT,deck rolls too little: roll more / turn level / SET DECL AUTO*")
 # Another: hz held at the roll's estimate (TERMS ROLL) calibrates it, 0.08° at level. Held
 # at 0 it contradicted the start the roll had placed: RESIDUAL_TOO_LARGE (59 %).
 replay_test(replay_cal_plane_deck_calm_roll_hz --scenario ${SCN}/plane_deck_calm25_roll.scn

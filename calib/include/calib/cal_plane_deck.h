@@ -21,8 +21,10 @@
  * reported figure then carries it (cal_plane_predict.h).
  * Gauss–Newton from the 2-D solution, each block weighted by its own residual RMS, a weak
  * prior on the vertical terms; every step is a Givens QR of the rows (no normal equations),
- * the Jacobian analytic (R·∂c/∂θ). hz starts from the roll's estimate when the turn gave
- * one (cal_plane_turn.hz_roll_ut; the free run's prior stays io's, and an hz held without
+ * the Jacobian analytic (R·∂c/∂θ). The vertical row W₃ and hz start from the dip rows
+ * alone (a 4-term least squares with the horizontal rows held) when those determine W33
+ * and hz; otherwise W₃ = (0, 0, 1) and hz from the roll's estimate when the turn gave one
+ * (cal_plane_turn.hz_roll_ut; the free run's prior stays io's, and an hz held without
  * an expected field is held at that estimate). A run stops when its step was
  * within 0.25 of the parameters' standard errors, or, after a step under 10 σ, the next
  * one would be (measured from the gradient at θ, with the weights the next iteration would
@@ -112,6 +114,9 @@ struct cal_deck_info {
     float hz_assumed_deg;     /* hz held without an expected field (ZERO, ROLL): the largest
                                * heading error its assumed error leaves over the test
                                * attitudes (below); 0 otherwise */
+    int bias_unknown;         /* 1: refused NUMERICAL because the noise bias could not be
+                               * bounded (the bias correction and its first step both far
+                               * off: the tilts barely see the vertical terms) */
 };
 /* hz held without an expected field (the tilts too small to determine it): at the roll's
  * running estimate when the turn gave one (CAL_DECK_HZ_ROLL), else at 0 (ZERO). Either
@@ -252,6 +257,9 @@ struct cal_plane_deck_work {
     float t[CAL_DECK_PARAMS];           /* θ */
     float weak_w[CAL_DECK_PARAMS];      /* the weak priors' 1/σ (the prediction's) */
     float horiz0;                       /* the 2-D start's horizontal field */
+    float field_start_ut;               /* F of the default start (hz from the roll or its
+                                         * prior, W33 = 1) */
+    int dip_start;                      /* 1: the start's W₃ and hz came from the dip rows */
     mat3f_t w;
     vec3f_t h;
     float horiz, vert, horiz_fit, vert_fit, tilt_eval;
