@@ -448,7 +448,7 @@ static int dip_rows_start(struct cal_plane_deck_problem *p, float *t, const stru
         ri += N_DIP - i;
     }
     /* R·x = −z; the residual's sum of squares is the last diagonal's square. */
-    float x[4];
+    float x[4] = {0};
     for (int i = 3; i >= 0; i--) {
         float a = -tri[linalg_tri_index(NC, i, 4)];
         for (int k = i + 1; k < 4; k++) {
@@ -467,7 +467,7 @@ static int dip_rows_start(struct cal_plane_deck_problem *p, float *t, const stru
                            {d.x / (w33 * sd), d.y / (w33 * sd), dz_minus_hz / (w33 * sd), -1.0f / w33}};
     float se[2];
     for (int m = 0; m < 2; m++) {
-        float u[4];
+        float u[4] = {0};
         for (int i = 0; i < 4; i++) {
             float a = g[m][i];
             for (int k = 0; k < i; k++) {
