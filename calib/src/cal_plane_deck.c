@@ -375,7 +375,8 @@ struct points_judgement {
 
 /* The turn through the correction b = W·(m − h), from the moments (no points): the RMS
  * horizontal field H = √(mean |b|² − mean (gᵀb)²), and the mean vertical V = gᵀb. F was
- * fixed from the start's vertical (hz from the roll, or its prior): a scale only, so *w is
+ * fixed from the start's vertical (from the dip rows' W33 and hz, or hz from the roll or
+ * its prior with W33 = 1): a scale only, so *w is
  * rescaled to the 2-D fit's horizontal field horiz0 (as the level path reports it). The
  * residual is the horizontal magnitude's, from the fit's own magnitude and vertical
  * residuals (rm, rd: block_rms): to first order δh = (F·δ|b| − V·δv)/H, and with the correlation ρ = V/F that
@@ -477,6 +478,9 @@ static int dip_rows_start(struct cal_plane_deck_problem *p, float *t, const stru
         }
         se[m] = sigma * sqrtf(sumsq(u, 4));
     }
+    /* W33 within a factor of 2 of 1 (beyond that the 2-D start's horizontal rows are not
+     * to be trusted either); the test against the old start's F, a little stricter than
+     * hold_decision's at the new F when W33 < 1. */
     if (!(w33 > 0.5f && w33 < 2.0f && fabsf(hz_ut) < ELLIPSOID_MAX_SAMPLE_UT &&
           determined(se[0], p->field_ut, horiz0) && determined(se[1], 1.0f, horiz0))) {
         t[T_W33] = 1.0f;
@@ -855,7 +859,15 @@ static int hold_decision(struct cal_plane_deck_work *w)
         }
     }
     if (w->dip_start && (p->prior_w[T_HZ] >= HOLD_WEIGHT || p->prior_w[T_W33] >= HOLD_WEIGHT)) {
-        p->field_ut = w->field_start_ut;   /* F as the default start has it for those values */
+        /* The old start's F, which matches the held values as it did before the dip-rows
+         * start; W (its scale set by F) goes with it, so the free terms stay where the free
+         * run put them. Defensive: no turn of 580 simulated ones and of a 90-turn sweep of
+         * roll, dip and noise took this path. */
+        const float k = w->field_start_ut / p->field_ut;
+        for (int i = T_W11; i <= T_W33; i++) {
+            t[i] *= k;
+        }
+        p->field_ut = w->field_start_ut;
     }
     if (hold) {
         /* From the prior again for the held terms (the free solve may have wandered). */

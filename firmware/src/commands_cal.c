@@ -136,7 +136,8 @@ static void cal_send_result(struct app *app)
         reply_field(&r, "HINT");
         /* A deck whose tilts barely see the vertical terms gets its own advice: repeating
          * the same calm turn would fail the same way. No commas: one field. */
-        const int calm_deck = s->mode == ONSITE_PLANE_CIRCLE && s->deck.bias_unknown;
+        const int calm_deck = s->mode == ONSITE_PLANE_CIRCLE && s->deck.bias_unknown &&
+                              q->reason == CAL_FAIL_NUMERICAL;
         reply_field(&r, calm_deck ? "deck rolls too little: roll more / turn level / SET DECL AUTO"
                                   : cal_reason_advice(q->reason));
         reply_send(app, &r);
