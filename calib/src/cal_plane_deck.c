@@ -375,9 +375,9 @@ struct points_judgement {
 
 /* The turn through the correction b = W·(m − h), from the moments (no points): the RMS
  * horizontal field H = √(mean |b|² − mean (gᵀb)²), and the mean vertical V = gᵀb. F was
- * fixed from the start's vertical (from the dip rows' W33 and hz, or hz from the roll or
- * its prior with W33 = 1): a scale only, so *w is
- * rescaled to the 2-D fit's horizontal field horiz0 (as the level path reports it). The
+ * fixed from the start's vertical (the dip rows' W33 and hz, or W33 = 1 and hz from the
+ * roll or its prior): a scale only, so *w is rescaled to the 2-D fit's horizontal field
+ * horiz0 (as the level path reports it). The
  * residual is the horizontal magnitude's, from the fit's own magnitude and vertical
  * residuals (rm, rd: block_rms): to first order δh = (F·δ|b| − V·δv)/H, and with the correlation ρ = V/F that
  * field noise gives the two (δ|b| = b̂·n, δv = ĝ·n),
@@ -479,8 +479,8 @@ static int dip_rows_start(struct cal_plane_deck_problem *p, float *t, const stru
         se[m] = sigma * sqrtf(sumsq(u, 4));
     }
     /* W33 within a factor of 2 of 1 (beyond that the 2-D start's horizontal rows are not
-     * to be trusted either); the test against the old start's F, a little stricter than
-     * hold_decision's at the new F when W33 < 1. */
+     * to be trusted either); W33's test at the old start's F (hold_decision's uses the F
+     * in force then). */
     if (!(w33 > 0.5f && w33 < 2.0f && fabsf(hz_ut) < ELLIPSOID_MAX_SAMPLE_UT &&
           determined(se[0], p->field_ut, horiz0) && determined(se[1], 1.0f, horiz0))) {
         t[T_W33] = 1.0f;
