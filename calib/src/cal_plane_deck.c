@@ -420,6 +420,13 @@ static enum cal_reason work_fail(struct cal_plane_deck_work *w, enum cal_reason 
     return w->why;
 }
 
+/* The mean levelled vertical of m − h over the turn, Σ gᵀm/n − ḡᵀh (cal_plane_turn.h); the
+ * fit's vertical is ≈ W33 times it (the couplings average out over a turn). */
+static float turn_vertical_ut(const struct cal_plane_turn *turn, vec3f_t h_carrier_ut)
+{
+    return turn->mean_vert_ut - vec3f_dot(turn->mean_down_carrier, h_carrier_ut);
+}
+
 /* The start's vertical row from the dip rows. With the 2-D solution's horizontal rows and
  * hx, hy held, the dip block T·c(θ) is linear in x = (sd·W31, sd·W32, sd·W33, k3), k3 =
  * W₃·(c0 − h) (dip_coeffs): a 4-term least squares, and hz follows from k3. A tilted turn
@@ -490,8 +497,8 @@ static int dip_rows_start(struct cal_plane_deck_problem *p, float *t, const stru
     t[T_W32] = w32;
     t[T_W33] = w33;
     t[T_HZ] = hz_ut / p->s;
-    const vec3f_t h_ut = vec3f(p->s * t[T_HX], p->s * t[T_HY], hz_ut);
-    const float vz = w33 * (turn->mean_vert_ut - vec3f_dot(turn->mean_down_carrier, h_ut));
+    const vec3f_t h_carrier_ut = vec3f(p->s * t[T_HX], p->s * t[T_HY], hz_ut);
+    const float vz = w33 * turn_vertical_ut(turn, h_carrier_ut);
     p->field_ut = sqrtf(horiz0 * horiz0 + vz * vz);
     return 1;
 }
@@ -507,8 +514,7 @@ static int start(struct cal_plane_deck_work *w)
      * hold_decision). */
     const float hz_start = (w->turn.hz_roll_ut != 0.0f) ? w->turn.hz_roll_ut : io->hard_iron_ut.z;
     const vec3f_t h_start_carrier_ut = vec3f(io->hard_iron_ut.x, io->hard_iron_ut.y, hz_start);
-    /* The mean levelled vertical of m − h over the turn: Σ gᵀm/n − ḡᵀh (cal_plane_turn.h). */
-    const float vz = w->turn.mean_vert_ut - vec3f_dot(w->turn.mean_down_carrier, h_start_carrier_ut);
+    const float vz = turn_vertical_ut(&w->turn, h_start_carrier_ut);
     w->horiz0 = horiz0;
     struct cal_plane_deck_problem *p = &w->p;
     p->field_ut = sqrtf(horiz0 * horiz0 + vz * vz);
@@ -888,9 +894,8 @@ static void debias_begin(struct cal_plane_deck_work *w)
 {
     struct cal_plane_deck_problem *p = &w->p;
     memcpy(w->t_ref, w->t, sizeof w->t_ref);
-    /* The fit's vertical ≈ W33·(Σ gᵀm/n − ḡᵀh) (the couplings average out over a turn). */
     const vec3f_t h = vec3f(p->s * w->t[T_HX], p->s * w->t[T_HY], p->s * w->t[T_HZ]);
-    const float vert = w->t[T_W33] * (w->turn.mean_vert_ut - vec3f_dot(w->turn.mean_down_carrier, h));
+    const float vert = w->t[T_W33] * turn_vertical_ut(&w->turn, h);
     p->sin2_dip = fminf(vert * vert / (p->field_ut * p->field_ut), 1.0f);
     p->debias = 2;   /* the weights and σ² at the plain solution, by the first iteration
                       * (the last plain iteration's were taken one step before it) */
@@ -965,7 +970,7 @@ static void debias_guard(struct cal_plane_deck_work *w, int converged)
          * shift's alternative: on calm decks it is the better-placed one. */
         memcpy(w->t_ref, w->t_first, sizeof w->t_ref);
         unpack(p, w->t_ref, &w1, &h1);
-        w->bias_unknown = !correction_small(&w0, h0, &w1, h1, p->field_ut);
+        w->info->bias_unknown = !correction_small(&w0, h0, &w1, h1, p->field_ut);
     }
 }
 
@@ -1104,8 +1109,7 @@ enum cal_reason cal_plane_deck_finish(struct cal_plane_deck_work *w)
     if (why != CAL_OK) {
         return work_fail(w, why);
     }
-    if (w->bias_unknown) {
-        info->bias_unknown = 1;
+    if (info->bias_unknown) {
         return work_fail(w, CAL_FAIL_NUMERICAL);   /* no figure could be had (debias_guard) */
     }
     q->coverage_pct = w->turn.coverage_pct;

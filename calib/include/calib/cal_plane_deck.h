@@ -114,9 +114,10 @@ struct cal_deck_info {
     float hz_assumed_deg;     /* hz held without an expected field (ZERO, ROLL): the largest
                                * heading error its assumed error leaves over the test
                                * attitudes (below); 0 otherwise */
-    int bias_unknown;         /* 1: refused NUMERICAL because the noise bias could not be
-                               * bounded (the bias correction and its first step both far
-                               * off: the tilts barely see the vertical terms) */
+    int bias_unknown;         /* 1: the noise bias could not be bounded (the bias correction
+                               * and its first step both far off: the tilts barely see the
+                               * vertical terms); the turn is refused NUMERICAL unless a
+                               * limit checked before refused it */
 };
 /* hz held without an expected field (the tilts too small to determine it): at the roll's
  * running estimate when the turn gave one (CAL_DECK_HZ_ROLL), else at 0 (ZERO). Either
@@ -271,8 +272,7 @@ struct cal_plane_deck_work {
     float t_ref[CAL_DECK_PARAMS];
     float t_first[CAL_DECK_PARAMS];     /* the DEBIAS run's first step: the first-order
                                          * correction, the shift's alternative when the run
-                                         * went far off */
-    int bias_unknown;                   /* 1: that first step went far off too: refused */
+                                         * went far off (info->bias_unknown: that too) */
     /* hz held without an expected field: its assumed error (θ's units; 0: not held so)
      * and the largest heading error it leaves over the test attitudes (deg). */
     float hz_assumed_sigma, hz_assumed_max_deg;
