@@ -117,6 +117,16 @@ def tilt_deg(p, r):
     return math.degrees(math.acos(max(-1.0, min(1.0, c))))
 
 
+def is_level_hold(h):
+    """An evaluation hold at level (pitch and roll 0 in the scenario)."""
+    return abs(float(h.get("pitch_deg", 0))) < 1e-6 and abs(float(h.get("roll_deg", 0))) < 1e-6
+
+
+def hold_span(hs):
+    """The time span (s) of contiguous holds hs, from the first's start to the last's end."""
+    return float(hs[0]["t_start_s"]) - 1e-6, float(hs[-1]["t_end_s"]) + 1e-6
+
+
 def turn_tilt(truth_csv):
     """The turn's (segment 1) max tilt, max |roll|, max |pitch| from the truth."""
     tm = rm = pm = 0.0
@@ -170,8 +180,6 @@ def run_case(a, case, tmp):
         tmax, rmax, pmax = turn_tilt(os.path.join(tmp, "truth.csv"))
         case.update(turn_tilt_max=round(tmax, 3), turn_roll_max=round(rmax, 3), turn_pitch_max=round(pmax, 3))
         ev = holds[first:]
-        def rng_of(hs):
-            return float(hs[0]["t_start_s"]) - 1e-6, float(hs[-1]["t_end_s"]) + 1e-6
         def worst_of(hs):
             # holds are contiguous groups: take the max over each group's time span
             m, grp = None, []
@@ -180,13 +188,13 @@ def run_case(a, case, tmp):
                     grp.append(h)
                     continue
                 if grp:
-                    v = worst(*rng_of(grp))
+                    v = worst(*hold_span(grp))
                     m = v if m is None else max(m, v)
                 grp = [h] if h is not None else []
             return m
         tilt = lambda h: tilt_deg(float(h["pitch_deg"]), float(h["roll_deg"]))
-        level = [h for h in ev if tilt(h) < 1e-6]
-        tilted = [h for h in ev if tilt(h) >= 1e-6]
+        level = [h for h in ev if is_level_hold(h)]
+        tilted = [h for h in ev if not is_level_hold(h)]
         inside = [h for h in ev if tilt(h) <= tmax + 0.05]
         case["measured_level"] = worst_of(level)
         case["measured_tilted"] = worst_of(tilted) if tilted else None
@@ -200,10 +208,9 @@ def run_case(a, case, tmp):
         measured = worst(t_from)
     if a.details and a.mode.startswith("SPACE"):
         # Level part of the evaluation: SPACE_POINTS holds 12-23; the tumble's level holds.
-        lv = [h for h in holds[first:] if abs(float(h.get("pitch_deg", 0))) < 1e-6 and abs(float(h.get("roll_deg", 0))) < 1e-6]
+        lv = [h for h in holds[first:] if is_level_hold(h)]
         if lv:
-            case["measured_level"] = worst(float(lv[0]["t_start_s"]) - 1e-6, float(lv[-1]["t_end_s"]) + 1e-6) \
-                if "t_end_s" in lv[-1] else None
+            case["measured_level"] = worst(*hold_span(lv)) if "t_end_s" in lv[-1] else None
     return (predicted, measured), res
 
 
