@@ -1,5 +1,6 @@
 /* Incremental Givens QR: the on-line accumulator behind the ellipsoid and ellipse fits. */
 #include "calib/linalg.h"
+#include "linalg_kernels.h"
 
 #include <math.h>
 
@@ -20,12 +21,7 @@ void linalg_qr_add_row(float *r_packed, int n, float *row)
         float s = x / rho;
         ri[0] = rho;
         row[i] = 0.0f;
-        for (int j = i + 1; j < n; j++) {
-            float rij = ri[j - i];
-            float xj = row[j];
-            ri[j - i] = c * rij + s * xj;
-            row[j] = c * xj - s * rij;
-        }
+        linalg_givens_apply(ri + 1, row + i + 1, n - i - 1, c, s);
     }
 }
 
@@ -34,12 +30,7 @@ void linalg_tri_mul(const float *r_packed, int n, const float *v, float *out)
     const float *row = r_packed;
     for (int i = 0; i < n; i++) {
         const int len = n - i;
-        const float *c = v + i;
-        float s = 0.0f;
-        for (int j = 0; j < len; j++) {
-            s += row[j] * c[j];
-        }
-        out[i] = s;
+        out[i] = linalg_dot_in_order(row, v + i, len);
         row += len;
     }
 }

@@ -16,7 +16,8 @@ else()
     set(scenario_args "")
     if(TARGET scenario-gen)
         set(scenario_args --scenario-gen $<TARGET_FILE:scenario-gen>
-            --scenario ${CMAKE_SOURCE_DIR}/host-sim/scenarios/handheld_wobble.scn)
+            --scenario ${CMAKE_SOURCE_DIR}/host-sim/scenarios/handheld_wobble.scn
+            --cal-scenario ${CMAKE_SOURCE_DIR}/tests/replay/scenarios/plane_deck_roll10.scn)
     endif()
     add_test(NAME qemu_replay_matches_compass_sim
         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_replays.py

@@ -145,6 +145,7 @@ def main():
     ap.add_argument("--work-dir", required=True)
     ap.add_argument("--scenario-gen", default="")
     ap.add_argument("--scenario", default="")
+    ap.add_argument("--cal-scenario", default="", help="a scenario calibrated by deck_cal.script")
     opts = ap.parse_args()
 
     if not os.path.isfile(opts.elf):
@@ -156,7 +157,7 @@ def main():
     for side in ("host", "qemu"):
         d = os.path.join(work, side)
         os.makedirs(d)
-        for f in ("level_turn.csv", "bad_header.csv", "session.script"):
+        for f in ("level_turn.csv", "bad_header.csv", "session.script", "deck_cal.script"):
             shutil.copy(os.path.join(opts.data_dir, f), os.path.join(d, f))
 
     cases = []
@@ -173,6 +174,21 @@ def main():
                            "--state", "gen state.bin", "--stamp"],
                           state={"file": "gen state.bin", "fresh": True},
                           files_out=("gen state.bin",)))
+    if opts.scenario_gen and os.path.isfile(opts.scenario_gen) and opts.cal_scenario:
+        # The calibration maths on the Cortex-M4 (its own inner loops, linalg_kernels.h)
+        # against the host's C, through the headings the saved correction gives. Not the
+        # state file: the two C libraries' float functions (atan2f and the like) differ by
+        # an ulp here and there, which reaches the last bits of the record's floats.
+        cal_log = os.path.join(work, "deck.csv")
+        rc, _, err = run([opts.scenario_gen, opts.cal_scenario, "--log", cal_log], work)
+        if rc != 0:
+            print(f"scenario-gen failed ({rc}): {err}")
+            return 1
+        for side in ("host", "qemu"):
+            shutil.copy(cal_log, os.path.join(work, side, "deck.csv"))
+        cases.append(Case("calibration: rolling deck, saved, applied",
+                          ["--log", "deck.csv", "--script", "deck_cal.script", "--state", "cal.bin"],
+                          state={"file": "cal.bin", "fresh": True}))
     cases += [
         Case("hand log+script+fresh state+stamp",
              ["--log", "level_turn.csv", "--script", "session.script", "--state", "st.bin",
@@ -192,8 +208,10 @@ def main():
         all_failures += [f"[{case.name}] {m}" for m in failures]
         # Sanity: the real cases produced output and the error cases were errors.
         rc, out = results["host"][0], results["host"][1]
-        if case.name.startswith(("hand", "scenario", "power", "no state")) and (rc != 0 or not out):
+        if case.name.startswith(("hand", "scenario", "power", "no state", "calibration")) and (rc != 0 or not out):
             all_failures.append(f"[{case.name}] compass-sim itself failed (exit {rc}, {len(out)} bytes)")
+        if case.name.startswith("calibration") and b"$PMCL,CAL,RESULT,OK" not in out:
+            all_failures.append(f"[{case.name}] compass-sim gave no OK calibration result")
         if case.name.startswith(("log without", "missing", "unknown")) and rc == 0:
             all_failures.append(f"[{case.name}] expected a non-zero exit status")
     for m in all_failures:
