@@ -172,8 +172,11 @@ int text_parse_float(const char *s, size_t len, float *out)
      * the result correctly rounded; longer inputs stay within 2 ulp. */
     float v = (float)d.mant;
     int e = d.exp10;
-    for (; e > 10 && isfinite(v); e -= 10) {
+    for (; e > 10; e -= 10) {
         v *= 1e10f;
+        if (!isfinite(v)) {
+            return 0;   /* out of range (and e is still above the table's 10) */
+        }
     }
     for (; e < -10; e += 10) {
         v /= 1e10f;

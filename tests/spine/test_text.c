@@ -43,7 +43,9 @@ static void test_parse_float_rejects(void **state)
     (void)state;
     const char *bad[] = {"",    "-",   "+",     ".",    "1e",   "1e+",    "1e-",   "nan",  "NaN",   "inf",
                          "-inf", "Infinity", "1.2.3", " 1", "1 ", "0x10", "1e999", "1e100", "e5", "+-1",
-                         "1,5", "1e5.0", "--1", "1f", "4e38", "1e39", "-1e39", "1..", "..1", "\t1"};
+                         "1,5", "1e5.0", "--1", "1f", "4e38", "1e39", "-1e39", "1..", "..1", "\t1",
+                         /* overflow while more than 10 decades are left to scale by */
+                         "1e99", "-122.E62", "5e58"};
     for (unsigned i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         float v = 42.0f;
         int r = parse_f(bad[i], &v);
