@@ -16,6 +16,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # Warnings for everything we write (-Wconversion included: implicit narrowing on a
 # 32-bit MCU is a bug source). -Wdouble-promotion: the Cortex-M4F FPU is single
 # precision, so an accidental double in calib/ or firmware/ is a silent slowdown.
+# Products rounded before they are added, never fused (GCC's -ffp-contract=off, which ISO C
+# mode already implies; clang contracts by default): the host and the Cortex-M4 then do the
+# same float arithmetic, and calib/src/linalg_kernels.h's assembly matches its C.
+add_compile_options($<$<COMPILE_LANGUAGE:C>:-ffp-contract=off>)
+
 set(COMPASS_WARNINGS -Wall -Wextra -Werror -Wshadow -Wconversion -Wdouble-promotion -Wstrict-prototypes
     -Wmissing-prototypes -Wno-missing-field-initializers)
 

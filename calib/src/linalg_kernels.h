@@ -5,9 +5,10 @@
  * On a Cortex-M4 with its single-precision FPU, two elements per pass with load/store
  * multiple: 7 instructions per element instead of the compiler's 11 (-Os) for the
  * rotation, 3 instead of 6 per term for the dot product. Each element gets the same
- * operations in the same order as the portable C below (VMLA/VNMLS round the product
- * before adding, as C does without contraction), so both give the same bits:
- * qemu_replay_matches_compass_sim compares the image with the host on a whole replay.
+ * operations in the same order as the portable C below: VMLA/VNMLS round the product
+ * before adding, as C does when it does not contract (-ffp-contract=off, CMakeLists.txt).
+ * So both give the same bits: tests/calib_fit/kernel_check.c compares them with the plain
+ * loops on the host and, under QEMU, on the Cortex-M4 (qemu_linalg_kernels_bit_exact).
  */
 #ifndef CALIB_LINALG_KERNELS_H
 #define CALIB_LINALG_KERNELS_H

@@ -19,6 +19,21 @@ compass_arm_image(compass-qemu
     LINKER_SCRIPT ${CMAKE_SOURCE_DIR}/linker/mps2-an386.ld
     FORBID ${COMPASS_FORBIDDEN_SYMBOLS})
 
+# kernel-check: calib/src/linalg_kernels.h's assembly against the plain loops it replaced,
+# on the emulated Cortex-M4 (tests/calib_fit/kernel_check.c; qemu_linalg_kernels_bit_exact).
+add_executable(kernel-check
+    kernel_check_main.c
+    semihost.c
+    startup_mps2_an386.c
+    ${CMAKE_SOURCE_DIR}/targets/common/startup_common.c
+    ${CMAKE_SOURCE_DIR}/tests/calib_fit/kernel_check.c)
+target_include_directories(kernel-check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+    ${CMAKE_SOURCE_DIR}/targets/common ${CMAKE_SOURCE_DIR}/tests/calib_fit ${CMAKE_SOURCE_DIR}/calib/src)
+target_compile_options(kernel-check PRIVATE ${COMPASS_WARNINGS} -Wconversion -Wsign-conversion)
+compass_arm_image(kernel-check
+    LINKER_SCRIPT ${CMAKE_SOURCE_DIR}/linker/mps2-an386.ld
+    FORBID ${COMPASS_FORBIDDEN_SYMBOLS})
+
 # compass-bench: the same replay with every app_poll timed by SysTick, for Cortex-M4
 # instruction counts under qemu -icount shift=0 (tools/qemu_bench.sh, docs/benchmarks.md).
 add_executable(compass-bench

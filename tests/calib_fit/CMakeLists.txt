@@ -4,6 +4,10 @@ set(CALFIT_SUPPORT synth.c space_case.c)
 
 compass_unit_test(test_calib_space_fit test_space_fit.c ${CALFIT_SUPPORT})
 compass_unit_test(test_trig test_trig.c)
+# The fits' inner loops (calib/src/linalg_kernels.h) against the loops they replaced; the
+# Cortex-M4 assembly runs the same check under QEMU (tests/qemu, qemu_linalg_kernels_bit_exact).
+compass_unit_test(test_linalg_kernels test_linalg_kernels.c kernel_check.c)
+target_include_directories(test_linalg_kernels PRIVATE ${CMAKE_SOURCE_DIR}/calib/src)
 compass_unit_test(test_calib_vs_eigen test_vs_eigen.cpp eigen_reference.cpp ${CALFIT_SUPPORT})
 # Eigen's own headers trip GCC 12's -Wmaybe-uninitialized under -Werror (not our code).
 compass_unit_test(test_calib_rotation_acc_vs_eigen test_rotation_acc_vs_eigen.cpp ${CALFIT_SUPPORT})

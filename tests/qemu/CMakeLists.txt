@@ -38,6 +38,16 @@ else()
     set_tests_properties(qemu_can_matches_compass_sim PROPERTIES
         SKIP_RETURN_CODE 77 TIMEOUT 600
         ENVIRONMENT "QEMU_SYSTEM_ARM=${QEMU_SYSTEM_ARM}")
+    # The fits' inner loops in Cortex-M4 assembly, bit for bit against the plain C loops
+    # they replaced (calib/src/linalg_kernels.h, tests/calib_fit/kernel_check.c).
+    set(COMPASS_KERNEL_CHECK_ELF "${CMAKE_SOURCE_DIR}/build/qemu/targets/mps2-an386/kernel-check.elf")
+    if(EXISTS "${COMPASS_KERNEL_CHECK_ELF}")
+        add_test(NAME qemu_linalg_kernels_bit_exact
+            COMMAND ${QEMU_SYSTEM_ARM} -M mps2-an386 -nographic -monitor none -serial none
+                -semihosting-config enable=on,target=native -kernel ${COMPASS_KERNEL_CHECK_ELF})
+        set_tests_properties(qemu_linalg_kernels_bit_exact PROPERTIES TIMEOUT 120
+            PASS_REGULAR_EXPRESSION "20000 cases, 0 differ")
+    endif()
     # Issue 15: output cadence through SPACE_ROTATION, SPACE_POINTS and factory solves at 50 Hz
     # (compass-bench's per-poll instruction trace, scheduled at 16 MHz).
     set(COMPASS_BENCH_ELF "${CMAKE_SOURCE_DIR}/build/qemu/targets/mps2-an386/compass-bench.elf")

@@ -210,8 +210,9 @@ def main():
         rc, out = results["host"][0], results["host"][1]
         if case.name.startswith(("hand", "scenario", "power", "no state", "calibration")) and (rc != 0 or not out):
             all_failures.append(f"[{case.name}] compass-sim itself failed (exit {rc}, {len(out)} bytes)")
-        if case.name.startswith("calibration") and b"$PMCL,CAL,RESULT,OK" not in out:
-            all_failures.append(f"[{case.name}] compass-sim gave no OK calibration result")
+        if case.name.startswith("calibration") and not (b"$PMCL,CAL,RESULT,OK" in out and
+                                                        b"$PMCL,ACK,CAL,SAVE" in out):
+            all_failures.append(f"[{case.name}] compass-sim did not calibrate and save")
         if case.name.startswith(("log without", "missing", "unknown")) and rc == 0:
             all_failures.append(f"[{case.name}] expected a non-zero exit status")
     for m in all_failures:
