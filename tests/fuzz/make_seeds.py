@@ -36,6 +36,9 @@ serial = {
             "$PMCL,CAL,ABORT", "$PMCL,CAL,CLEAR", "$PMCL,GET,CAL"],
     "checksums": [nmea("PMCL,GET,RATE"), nmea("PMCL,SET,RATE,2"), "$PMCL,GET,RATE*00", "$PMCL,GET,RATE*zz"],
     "errors": ["PMCL,GET", "$", "$PMCL", "$PMCL,,,,", "$" + "A" * 100, "$PMCL,SET,RATE,1e400", "$PMCL,\x01"],
+    # The fuzzer's finding (text_parse_float read past its table of exact powers): numbers
+    # that overflow while more than 10 decades are left to scale by.
+    "decl_overflow": ["$PMCL,SET,DECL,AUTO,77.5,-122.E62,7C,LFFO", "$PMCL,SET,DECL,1e99", "$PMCL,SET,FILTER,5e58"],
 }
 for name, lines in serial.items():
     write("serial", name, "\r\n".join(lines) + "\r\n")
