@@ -136,6 +136,18 @@ def compare_case(opts, case, work):
     return failures, results
 
 
+def generate_log(scenario_gen, scenario, work, name):
+    """The scenario's log, as name in both sides' directories; False when scenario-gen fails."""
+    log = os.path.join(work, "generated.csv")
+    rc, _, err = run([scenario_gen, scenario, "--log", log], work)
+    if rc != 0:
+        print(f"scenario-gen failed ({rc}): {err}")
+        return False
+    for side in ("host", "qemu"):
+        shutil.copy(log, os.path.join(work, side, name))
+    return True
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--compass-sim", required=True)
@@ -161,31 +173,22 @@ def main():
             shutil.copy(os.path.join(opts.data_dir, f), os.path.join(d, f))
 
     cases = []
-    if opts.scenario_gen and os.path.isfile(opts.scenario_gen) and opts.scenario:
-        gen_log = os.path.join(work, "scenario.csv")
-        rc, _, err = run([opts.scenario_gen, opts.scenario, "--log", gen_log], work)
-        if rc != 0:
-            print(f"scenario-gen failed ({rc}): {err}")
+    have_gen = bool(opts.scenario_gen) and os.path.isfile(opts.scenario_gen)
+    if have_gen and opts.scenario:
+        if not generate_log(opts.scenario_gen, opts.scenario, work, "scenario log.csv"):
             return 1
-        for side in ("host", "qemu"):
-            shutil.copy(gen_log, os.path.join(work, side, "scenario log.csv"))
         cases.append(Case("scenario+script+state+stamp",
                           ["--log", "scenario log.csv", "--script", "session.script",
                            "--state", "gen state.bin", "--stamp"],
                           state={"file": "gen state.bin", "fresh": True},
                           files_out=("gen state.bin",)))
-    if opts.scenario_gen and os.path.isfile(opts.scenario_gen) and opts.cal_scenario:
+    if have_gen and opts.cal_scenario:
         # The calibration maths on the Cortex-M4 (its own inner loops, linalg_kernels.h)
         # against the host's C, through the headings the saved correction gives. Not the
         # state file: the two C libraries' float functions (atan2f and the like) differ by
         # an ulp here and there, which reaches the last bits of the record's floats.
-        cal_log = os.path.join(work, "deck.csv")
-        rc, _, err = run([opts.scenario_gen, opts.cal_scenario, "--log", cal_log], work)
-        if rc != 0:
-            print(f"scenario-gen failed ({rc}): {err}")
+        if not generate_log(opts.scenario_gen, opts.cal_scenario, work, "deck.csv"):
             return 1
-        for side in ("host", "qemu"):
-            shutil.copy(cal_log, os.path.join(work, side, "deck.csv"))
         cases.append(Case("calibration: rolling deck, saved, applied",
                           ["--log", "deck.csv", "--script", "deck_cal.script", "--state", "cal.bin"],
                           state={"file": "cal.bin", "fresh": True}))
