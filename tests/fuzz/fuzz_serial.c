@@ -10,6 +10,10 @@
 #include "firmware/app.h"
 #include "fuzz_check.h"
 
+/* Passes allowed to read a backlog and finish the jobs it starts: 1000 a job (each a few
+ * dozen), for as many jobs as the longest input could start. */
+#define MAX_DRAIN_PASSES 100000
+
 static struct fake_board board;
 static struct app app;
 
@@ -38,13 +42,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         off += n;
         poll_with_sample(&t_us);
     }
-    /* Still alive: a fresh line gets its answer (once a solve job the input started has
-     * finished: the reader holds lines while one runs; a job is a few dozen passes). */
-    for (int k = 0; k < 1000 && app_solve_busy(&app); k++) {
+    /* Still alive: a fresh line gets its answer once the input is read. The reader holds
+     * bytes while a solve job runs, so the input can leave a backlog in the ring, and a
+     * line in it can start another job (a job is a few dozen passes). */
+    int passes = 0;
+    while ((app_solve_busy(&app) || board.rx_count > 0) && passes < MAX_DRAIN_PASSES) {
         poll_with_sample(&t_us);
+        passes++;
     }
-    if (app_solve_busy(&app)) {
-        fuzz_fail("solve job did not finish in 1000 passes", board.tx, board.tx_len);
+    if (app_solve_busy(&app) || board.rx_count > 0) {
+        fuzz_fail("input not read, or a solve job not done, in the passes allowed", board.tx, board.tx_len);
     }
     fake_board_rx(&board, "\r\n$PMCL,GET,RATE\r\n");
     app_poll(&app);
