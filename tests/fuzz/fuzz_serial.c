@@ -10,8 +10,8 @@
 #include "firmware/app.h"
 #include "fuzz_check.h"
 
-/* Passes allowed to read a backlog and finish the jobs it starts: 1000 a job (each a few
- * dozen), for as many jobs as the longest input could start. */
+/* Passes allowed to read a backlog and finish the jobs it starts: generous, 1000 a job
+ * (each takes a few dozen) for 100 jobs. */
 #define MAX_DRAIN_PASSES 100000
 
 static struct fake_board board;
