@@ -18,15 +18,16 @@
 #define GN_ITER 8   /* per run, the DEBIAS run's too */
 #define DEBIAS_CONTRACTION 1e-3f   /* converged: the step is this share of the first */
 /* Converged: the step just taken was within this many standard errors (squared: ‖R·δ‖²
- * in the weighted rows' units); near the solution the runs contract ~0.3 per iteration at
- * the slowest, so what is left is below 0.1 of a standard error (and when the measured
- * next step is taken, ~0.3 of that). */
+ * in the weighted rows' units); near the solution the runs contract ~0.3–0.5 per
+ * iteration at the slowest, so what is left is ~0.1 of a standard error. A run ended by
+ * the measured next step (below) leaves at most this much. */
 #define STEP_SIGMA 0.25f
 #define STEP_SIGMA_SQ (STEP_SIGMA * STEP_SIGMA)
 /* Below this step (squared, standard errors) a run also asks whether the step was its last
- * (next_step_sigma): when the next step would pass the STEP_SIGMA test, that step is taken
- * from the measurement and the run ends, without the fold that would only confirm it
- * (DEBIAS contracts 3–8 σ → 0.01–0.07 σ; plain runs, reweighted each iteration, ~0.3). */
+ * (next_step_sigma): when what the next step leaves is within STEP_SIGMA, that step is
+ * taken from the measurement and the run ends, without the fold that would only confirm
+ * it (DEBIAS contracts 3–8 σ → 0.01–0.07 σ; plain runs, reweighted each iteration,
+ * ~0.3–0.5). */
 #define CHECK_SIGMA_SQ (10.0f * 10.0f)
 /* Step control of the plain runs: at most this many halvings of a step that raises the
  * weighted cost by more than the slack (its units: one standard error of a step moves it
@@ -813,7 +814,10 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
      * iteration would take, measured without its fold, says so (and is taken). */
     if (!converged && !halved && step_sq < CHECK_SIGMA_SQ) {
         float q[NP];
-        converged = next_step_sigma(p, t, tri, q) < STEP_SIGMA;
+        /* What taking it leaves: a run contracting by ‖q‖/‖R·δ‖ a step is then ‖q‖²/‖R·δ‖
+         * from its solution (‖q‖ itself when it does not contract). */
+        const float q_sigma = next_step_sigma(p, t, tri, q);
+        converged = q_sigma * q_sigma < STEP_SIGMA * fmaxf(sqrtf(step_sq), q_sigma);
         if (converged) {
             tri_back_substitute(tri, q);   /* and that step is taken */
             for (int k = 0; k < NP; k++) {
