@@ -518,6 +518,7 @@ static int start(struct cal_plane_deck_work *w)
     const float vz = turn_vertical_ut(&w->turn, h_start_carrier_ut);
     w->horiz0 = horiz0;
     struct cal_plane_deck_problem *p = &w->p;
+    p->horiz_ut = horiz0;
     p->field_ut = sqrtf(horiz0 * horiz0 + vz * vz);
     p->s = p->mag->scale_ut;
     if (!(p->field_ut > 1.0f) || !isfinite(p->field_ut)) {
@@ -727,6 +728,42 @@ static float next_step_sigma(const struct cal_plane_deck_problem *p, const float
     return sqrtf(sumsq(g, NP));
 }
 
+/* A straight step in h makes the dip block bilinear (W33 against hz): a noisy turn
+ * started far from its solution along the weak direction (W33 −27 % on one) spent halved
+ * steps there. */
+void cal_plane_deck_step_apply(const struct cal_plane_deck_problem *p, const float *t, const float *delta, float *out)
+{
+    for (int k = 0; k < NP; k++) {
+        out[k] = t[k] + delta[k];
+    }
+    if (p->prior_w[T_HX] >= HOLD_WEIGHT || p->prior_w[T_HY] >= HOLD_WEIGHT || p->prior_w[T_HZ] >= HOLD_WEIGHT) {
+        return;   /* a held h term: its prior row is linear in the straight step */
+    }
+    mat3f_t w0, w1, w1_inv;
+    vec3f_t h0, h1;
+    unpack(p, t, &w0, &h0);
+    unpack(p, out, &w1, &h1);
+    if (!mat3f_inverse(&w1, &w1_inv, 1e-6f)) {
+        return;
+    }
+    const vec3f_t w_dh = mat3f_mul_vec(&w0, vec3f(delta[T_HX], delta[T_HY], delta[T_HZ]));
+    const vec3f_t dh = mat3f_mul_vec(&w1_inv, w_dh);
+    out[T_HX] = t[T_HX] + dh.x;
+    out[T_HY] = t[T_HY] + dh.y;
+    out[T_HZ] = t[T_HZ] + dh.z;
+}
+
+static void take_step(const struct cal_plane_deck_problem *p, const float *t, const float *delta, float *out)
+{
+    if (p->along_path) {
+        cal_plane_deck_step_apply(p, t, delta, out);
+        return;
+    }
+    for (int k = 0; k < NP; k++) {
+        out[k] = t[k] + delta[k];
+    }
+}
+
 /* One Gauss–Newton iteration with the current priors (the loop body of the one-go run),
  * in two halves: the weights and the magnitude rows, then the dip and prior rows and the
  * step. The second returns 1 when the run goes on, 0 when it converged, -1 on a
@@ -777,6 +814,13 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
         }
         big = fmaxf(big, fabsf(delta[i]));
     }
+    if (!p->step_decided) {
+        /* hz is θ's last term: its standard error is 1/|R(hz, hz)| (the weak prior's
+         * share in it is small where hz is determined). */
+        const float d = tri[linalg_tri_index(NCOL, T_HZ, T_HZ)];
+        p->along_path = determined(1.0f / fabsf(d), p->s, p->horiz_ut);
+        p->step_decided = 1;
+    }
     int halved = 0;
     if (!p->debias) {
         /* A step that raises the cost (a turn the data barely determine: the quadric's
@@ -788,9 +832,7 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
             before += r * r;
         }
         for (int n = 0; n < GN_HALVINGS; n++) {
-            for (int k = 0; k < NP; k++) {
-                trial[k] = t[k] + delta[k];
-            }
+            take_step(p, t, delta, trial);
             if (weighted_cost(p, trial) <= before + fmaxf(COST_SLACK, COST_SLACK_REL * before)) {
                 break;
             }
@@ -800,9 +842,9 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
             halved = 1;
         }
     }
-    for (int k = 0; k < NP; k++) {
-        t[k] += delta[k];
-    }
+    float next[NP];
+    take_step(p, t, delta, next);
+    memcpy(t, next, sizeof next);
     if (p->debias && !(p->debias_step0 > 0.0f)) {
         p->debias_step0 = big;
     }
@@ -822,9 +864,8 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
         converged = q_sigma * q_sigma < STEP_SIGMA * fmaxf(sqrtf(step_sq), q_sigma);
         if (converged) {
             tri_back_substitute(tri, q);   /* and that step is taken */
-            for (int k = 0; k < NP; k++) {
-                t[k] += q[k];
-            }
+            take_step(p, t, q, next);
+            memcpy(t, next, sizeof next);
         }
     }
     return converged ? 0 : 1;

@@ -219,6 +219,10 @@ struct cal_plane_deck_problem {
                               * weights still to be taken, 1: fixed) */
     float debias_step0;      /* the DEBIAS run's first step (largest |δ|): its convergence
                               * is judged against it */
+    float horiz_ut;          /* the 2-D start's horizontal field */
+    int step_decided;        /* 1 once the first triangle said how steps are taken: */
+    int along_path;          /* 1: cal_plane_deck_step_apply, 0: straight (hz not
+                              * determined at the start, the turn barely tilts) */
 };
 
 enum cal_deck_phase {
@@ -316,6 +320,16 @@ enum cal_reason cal_plane_deck_end(struct cal_plane_deck_work *w);
 void cal_plane_deck_heading_gradient(const struct cal_plane_deck_problem *p, const float *theta,
                                      const mat3f_t *c_carrier_to_ned, vec3f_t mag_carrier_ut, float horiz_ut,
                                      float *grad);
+
+/* θ + δ along the path the Gauss–Newton runs take (θ, δ as in
+ * cal_plane_deck_heading_gradient): W + δW, and h moved so that W·(c − h) moves linearly
+ * along the step for any c, h₁ = h + W₁⁻¹·W·δh; the dip block (linear in W and W·(c − h))
+ * is then linear along the step. A singular W₁, or an h term held by its prior (whose row
+ * is linear in θ), takes the straight step. The runs take the path only when the first
+ * triangle determines hz: on a turn that barely tilts the path follows the W33–hz valley
+ * the data leave flat, and the hold decision would be made far from the start. */
+void cal_plane_deck_step_apply(const struct cal_plane_deck_problem *p, const float *theta, const float *delta,
+                               float *out);
 
 /* The guard of the noise-bias correction (above): 1 when the corrected W, h (carrier frame,
  * µT) may replace the plain least-squares ones: the correction run converged, it is small
