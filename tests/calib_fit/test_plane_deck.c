@@ -705,6 +705,137 @@ static void debias_guard_refuses_bad_corrections(void **state)
     assert_int_equal(cal_plane_deck_debias_ok(&w0, h0, &nan_w, h0, field, 1), 0);
 }
 
+/* A small deterministic generator for the property test below (uniform in [-1, 1)). */
+static double unit_rand(unsigned long long *state)
+{
+    *state = *state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(*state >> 11) / 4503599627370496.0 - 1.0;   /* 2^52 */
+}
+
+/* k = W·(c − h) of θ (units: h = s·θ_h, µT) for a point c. */
+static void theta_k(const float *t, float s, const double c[3], double k[3])
+{
+    const double w[3][3] = {{t[0], t[1], t[4]}, {t[2], t[3], t[5]}, {t[6], t[7], t[8]}};
+    const double d[3] = {c[0] - s * t[9], c[1] - s * t[10], c[2] - s * t[11]};
+    for (int i = 0; i < 3; i++) {
+        k[i] = w[i][0] * d[0] + w[i][1] * d[1] + w[i][2] * d[2];
+    }
+}
+
+/* Largest deviation of k(½) and k(¼) from the straight line between k(0) and k(1), over two
+ * points c, relative to |k(1) − k(0)|. */
+static double k_nonlinearity(const float *t0, const float *tl[3], float s)
+{
+    static const double cs[2][3] = {{12.0, -30.0, 41.0}, {-25.0, 8.0, -36.0}};
+    static const double lam[3] = {0.25, 0.5, 1.0};
+    double worst = 0.0;
+    for (int n = 0; n < 2; n++) {
+        double k0[3], k[3][3];
+        theta_k(t0, s, cs[n], k0);
+        for (int j = 0; j < 3; j++) {
+            theta_k(tl[j], s, cs[n], k[j]);
+        }
+        double span = 0.0, dev = 0.0;
+        for (int i = 0; i < 3; i++) {
+            span += (k[2][i] - k0[i]) * (k[2][i] - k0[i]);
+            for (int j = 0; j < 2; j++) {
+                dev = fmax(dev, fabs(k[j][i] - (k0[i] + lam[j] * (k[2][i] - k0[i]))));
+            }
+        }
+        worst = fmax(worst, dev / sqrt(span));
+    }
+    return worst;
+}
+
+/* The runs' step (cal_plane_deck_step_apply) moves W by δW and h so that W·(c − h) moves on
+ * a straight line for every c: the dip block, linear in W and W·(c − h), is then linear
+ * along the step. Random θ and steps of up to 20 % of W and 1/2 of the scale in h: k(¼) and
+ * k(½) lie on the line through k(0) and k(1) to float rounding; the straight step t + λδ
+ * is off the line by ~0.3 % of the move and more. */
+static void step_moves_the_dip_block_linearly(void **state)
+{
+    (void)state;
+    struct cal_plane_deck_problem p;
+    memset(&p, 0, sizeof p);
+    p.s = 40.0f;
+    unsigned long long rng = 7;
+    double worst_apply = 0.0, least_straight = 1.0;
+    for (int trial = 0; trial < 200; trial++) {
+        float t[CAL_DECK_PARAMS], d[CAL_DECK_PARAMS];
+        for (int k = 0; k < CAL_DECK_PARAMS; k++) {
+            const int diag = (k == 0 || k == 3 || k == 8);
+            t[k] = (float)((k >= 9) ? 0.5 * unit_rand(&rng) : (diag ? 1.0 + 0.2 * unit_rand(&rng) : 0.1 * unit_rand(&rng)));
+            d[k] = (float)((k >= 9) ? 0.5 * unit_rand(&rng) : 0.2 * unit_rand(&rng));
+        }
+        static const float lam[3] = {0.25f, 0.5f, 1.0f};
+        float applied[3][CAL_DECK_PARAMS], straight[3][CAL_DECK_PARAMS];
+        const float *ta[3], *ts[3];
+        for (int j = 0; j < 3; j++) {
+            float dl[CAL_DECK_PARAMS];
+            for (int k = 0; k < CAL_DECK_PARAMS; k++) {
+                dl[k] = lam[j] * d[k];
+                straight[j][k] = t[k] + dl[k];
+            }
+            cal_plane_deck_step_apply(&p, t, dl, applied[j]);
+            for (int k = 0; k < 9; k++) {
+                assert_float_equal(applied[j][k], straight[j][k], 0.0f);   /* W moves by δW */
+            }
+            ta[j] = applied[j];
+            ts[j] = straight[j];
+        }
+        worst_apply = fmax(worst_apply, k_nonlinearity(t, ta, p.s));
+        least_straight = fmin(least_straight, k_nonlinearity(t, ts, p.s));
+    }
+    printf("off the line (share of the move): the runs' step %.2g worst, the straight step %.2g least\n",
+           worst_apply, least_straight);
+    assert_true(worst_apply < 2e-5);
+    assert_true(least_straight > 3e-3);
+}
+
+/* How the runs step, and where a held run starts. A calm turn (±2°/±1°: hz not determined
+ * by its first triangle) steps straight, and its held run starts from the start itself
+ * (held terms at their priors), wherever the free run went; a ±10°/±6° turn, whose first
+ * triangle determines hz, steps along the path. */
+static void calm_turn_steps_straight_and_restarts(void **state)
+{
+    (void)state;
+    struct synth_distortion d;
+    calm_turn(&d);
+    static struct cal_plane_deck_work w;
+    struct cal_result res;
+    struct cal_deck_info info;
+    deck_started(&turn_buf, 23.0f, &w, &res, &info);
+    float start[CAL_DECK_PARAMS];
+    memcpy(start, w.t, sizeof start);
+    while (w.phase == CAL_DECK_PHASE_FIRST_RUN || w.phase == CAL_DECK_PHASE_HOLD) {
+        assert_int_equal(cal_plane_deck_iterate(&w), 1);
+    }
+    assert_int_equal(w.p.step_decided, 1);
+    assert_int_equal(w.p.along_path, 0);
+    assert_int_equal(w.phase, CAL_DECK_PHASE_SECOND_RUN);
+    int held = 0;
+    for (int k = 0; k < CAL_DECK_PARAMS; k++) {
+        if (w.p.prior_w[k] >= 1e4f) {
+            assert_float_equal(w.t[k], w.p.prior[k], 0.0f);
+            held++;
+        } else if (!(k == 1 || k == 2) || w.p.rot_w < 1e4f) {
+            assert_float_equal(w.t[k], start[k], 0.0f);   /* the free run's wandering is gone */
+        }
+    }
+    assert_true(held >= 2);   /* hz and W33 at least */
+    assert_true(stages_to_end(&w) > 0);
+    deck_dip_deg = 45.6;
+    deck_noise_ut = 0.03;
+    /* A rolling deck takes the path. */
+    deck_distortion(&d, 0.0);
+    deck_turn(&d, 10.0, 6.0, 0.0, 41, &turn_buf);
+    deck_started(&turn_buf, 5.0f, &w, &res, &info);
+    assert_int_equal(cal_plane_deck_iterate(&w), 1);   /* the magnitude rows */
+    assert_int_equal(cal_plane_deck_iterate(&w), 1);   /* the rest and the first step */
+    assert_int_equal(w.p.step_decided, 1);
+    assert_int_equal(w.p.along_path, 1);
+}
+
 /* 3×3 inverse by the adjugate (double). */
 static void mat_inverse3(const double a[3][3], double inv[3][3])
 {
@@ -791,6 +922,8 @@ int main(void)
         cmocka_unit_test(predicted_figure_parts),
         cmocka_unit_test(noise_bias_removed_at_high_dip),
         cmocka_unit_test(debias_guard_refuses_bad_corrections),
+        cmocka_unit_test(step_moves_the_dip_block_linearly),
+        cmocka_unit_test(calm_turn_steps_straight_and_restarts),
         cmocka_unit_test(refused_correction_keeps_the_plain_solution),
         cmocka_unit_test(debias_converges_under_rounding),
         cmocka_unit_test(heading_gradient_matches_differences),
