@@ -845,8 +845,12 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
     float next[NP];
     take_step(p, t, delta, next);
     memcpy(t, next, sizeof next);
-    if (p->debias && !(p->debias_step0 > 0.0f)) {
-        p->debias_step0 = big;
+    if (p->debias) {
+        if (!(p->debias_step0 > 0.0f)) {
+            p->debias_step0 = big;
+        }
+        p->debias_step_prev = p->debias_step_last;
+        p->debias_step_last = big;
     }
     /* Converged: the step is a small share of the parameters' own standard errors (‖R·δ‖,
      * the rows weighted by their residual RMS), or 1e-5 of the scale (far below the noise).
@@ -946,25 +950,51 @@ static void debias_begin(struct cal_plane_deck_work *w)
     p->debias = 2;   /* the weights and σ² at the plain solution, by the first iteration
                       * (the last plain iteration's were taken one step before it) */
     p->debias_step0 = 0.0f;
+    p->debias_step_last = p->debias_step_prev = 0.0f;
     w->phase = CAL_DECK_PHASE_DEBIAS;
 }
 
 /* The correction is small: W moved by at most CAL_DECK_DEBIAS_MAX_REL of its size, h by
  * that share of the field. */
-static int correction_small(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr,
-                            float field_ut)
+struct correction_size {
+    float dw2, ww2, dh2;   /* |ΔW|², |W_plain|² (Frobenius), |Δh|² (µT²) */
+};
+
+static struct correction_size correction_size(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr,
+                                              vec3f_t h_corr)
 {
-    float dw = 0.0f, ww = 0.0f;
+    struct correction_size c = {0.0f, 0.0f, 0.0f};
     for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++) {
             const float d = w_corr->m[i][j] - w_plain->m[i][j];
-            dw += d * d;
-            ww += w_plain->m[i][j] * w_plain->m[i][j];
+            c.dw2 += d * d;
+            c.ww2 += w_plain->m[i][j] * w_plain->m[i][j];
         }
     }
     const vec3f_t dh = vec3f_sub(h_corr, h_plain);
+    c.dh2 = vec3f_dot(dh, dh);
+    return c;
+}
+
+static int correction_small(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr,
+                            float field_ut)
+{
+    const struct correction_size c = correction_size(w_plain, h_plain, w_corr, h_corr);
     const float lim = CAL_DECK_DEBIAS_MAX_REL * CAL_DECK_DEBIAS_MAX_REL;
-    return dw <= lim * ww && vec3f_dot(dh, dh) <= lim * field_ut * field_ut;
+    return c.dw2 <= lim * c.ww2 && c.dh2 <= lim * field_ut * field_ut;
+}
+
+int cal_plane_deck_refusal_known(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr,
+                                 float field_ut, float s, float last_step, float prev_step)
+{
+    if (!(prev_step > 0.0f && last_step >= 0.0f && last_step <= 0.5f * prev_step)) {
+        return 0;
+    }
+    const float rho = last_step / prev_step;
+    const float rest = 2.0f * last_step * rho / (1.0f - rho);   /* per term of θ */
+    const struct correction_size c = correction_size(w_plain, h_plain, w_corr, h_corr);
+    return sqrtf(c.dw2) - 3.0f * rest > CAL_DECK_DEBIAS_MAX_REL * sqrtf(c.ww2) ||
+           sqrtf(c.dh2) - sqrtf(3.0f) * s * rest > CAL_DECK_DEBIAS_MAX_REL * field_ut;
 }
 
 int cal_plane_deck_debias_ok(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr,
@@ -981,6 +1011,29 @@ int cal_plane_deck_debias_ok(const mat3f_t *w_plain, vec3f_t h_plain, const mat3
     onsite_params_from_hard_soft(&params, w_corr, h_corr);
     return converged && correction_small(w_plain, h_plain, w_corr, h_corr, field_ut) &&
            ellipsoid_w_eig_range(&sym, &emin, &emax) == 0 && onsite_params_valid(&params);
+}
+
+/* The DEBIAS run at θ, against the plain solution in t_ref: the guard's answer known
+ * (cal_plane_deck_refusal_known) ends the run; a refused correction only widens the
+ * figure (shift_max_deg), and it has moved by little. Only when the first-order
+ * correction (t_first) was within twice the guard's limit: a run that starts far off may
+ * contract for a step and still go further (a calm deck's, 12.7 then 3.4 of θ), and
+ * then it refuses the turn (debias_guard); ending it would hide that. */
+static int debias_refusal_known(const struct cal_plane_deck_work *w)
+{
+    const struct cal_plane_deck_problem *p = &w->p;
+    mat3f_t w0, w1;
+    vec3f_t h0, h1;
+    unpack(p, w->t_ref, &w0, &h0);
+    unpack(p, w->t_first, &w1, &h1);
+    const struct correction_size first = correction_size(&w0, h0, &w1, h1);
+    const float lim2 = 4.0f * CAL_DECK_DEBIAS_MAX_REL * CAL_DECK_DEBIAS_MAX_REL;
+    if (!(first.dw2 <= lim2 * first.ww2 && first.dh2 <= lim2 * p->field_ut * p->field_ut)) {
+        return 0;
+    }
+    unpack(p, w->t, &w1, &h1);
+    return cal_plane_deck_refusal_known(&w0, h0, &w1, h1, p->field_ut, p->s, p->debias_step_last,
+                                        p->debias_step_prev);
 }
 
 /* The plain solution back in θ; t_ref keeps the rejected one (the figure's shift). */
@@ -1043,6 +1096,9 @@ static int run_continue(struct cal_plane_deck_work *w, int more)
     w->it++;
     if (debias && w->it == 1) {
         memcpy(w->t_first, w->t, sizeof w->t_first);   /* θ + C·v: the first-order correction */
+    }
+    if (more > 0 && debias && debias_refusal_known(w)) {
+        more = 0;
     }
     if (more > 0 && w->it < GN_ITER) {
         return 1;

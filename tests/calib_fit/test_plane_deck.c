@@ -836,6 +836,64 @@ static void calm_turn_steps_straight_and_restarts(void **state)
     assert_int_equal(w.p.along_path, 1);
 }
 
+/* A DEBIAS run is ended early only when the guard's refusal is certain
+ * (cal_plane_deck_refusal_known): for random corrections near the guard's limit and
+ * contractions ρ ≤ 0.6, every θ the rest of a geometric run can reach (each term at most
+ * last·ρ/(1 − ρ) away) is refused by cal_plane_deck_debias_ok whenever the refusal was
+ * called known; corrections known both ways occur; ρ > ½ is never known. */
+static void refusal_known_only_when_certain(void **state)
+{
+    (void)state;
+    const mat3f_t w0 = {{{0.92f, 0.02f, -0.01f}, {0.02f, 1.04f, 0.01f}, {-0.01f, 0.01f, 0.75f}}};
+    const vec3f_t h0 = vec3f(3.0f, -12.0f, -25.0f);
+    const float field = 34.4f, s = 40.0f;
+    unsigned long long rng = 11;
+    int known = 0, unknown_large = 0, checked = 0;
+    for (int trial = 0; trial < 4000; trial++) {
+        /* A correction of 0–2× the limit in h or W. */
+        mat3f_t w1 = w0;
+        vec3f_t h1 = h0;
+        const double size = 1.0 + unit_rand(&rng);
+        if (trial % 2) {
+            h1.z += (float)(size * 0.25 * field);
+        } else {
+            w1.m[2][2] += (float)(size * 0.25 * sqrt(3.0));
+        }
+        const float prev = 0.05f, rho = (float)(0.3 + 0.3 * unit_rand(&rng));
+        const float last = rho * prev;
+        const int is_known = cal_plane_deck_refusal_known(&w0, h0, &w1, h1, field, s, last, prev);
+        if (rho > 0.5f) {
+            assert_int_equal(is_known, 0);
+            continue;
+        }
+        const float rest = last * rho / (1.0f - rho);
+        if (!is_known) {
+            unknown_large += !cal_plane_deck_debias_ok(&w0, h0, &w1, h1, field, 1);
+            continue;
+        }
+        known++;
+        for (int n = 0; n < 50; n++) {
+            mat3f_t wr = w1;
+            for (int i = 0; i < 3; i++) {
+                for (int j = 0; j < 3; j++) {
+                    wr.m[i][j] += (float)(rest * unit_rand(&rng));
+                }
+            }
+            const vec3f_t hr = vec3f(h1.x + (float)(s * rest * unit_rand(&rng)), h1.y + (float)(s * rest * unit_rand(&rng)),
+                                     h1.z + (float)(s * rest * unit_rand(&rng)));
+            assert_int_equal(cal_plane_deck_debias_ok(&w0, h0, &wr, hr, field, 1), 0);
+            checked++;
+        }
+    }
+    printf("refusal known %d times (%d reachable corrections checked), refused but not known %d\n", known, checked,
+           unknown_large);
+    assert_true(known > 500 && unknown_large > 10);
+    /* A correction within the limit is never known refused, however fast the run contracts. */
+    assert_int_equal(cal_plane_deck_refusal_known(&w0, h0, &w0, vec3f(h0.x, h0.y, h0.z + 5.0f), field, s, 1e-6f,
+                                                  0.05f),
+                     0);
+}
+
 /* 3×3 inverse by the adjugate (double). */
 static void mat_inverse3(const double a[3][3], double inv[3][3])
 {
@@ -923,6 +981,7 @@ int main(void)
         cmocka_unit_test(noise_bias_removed_at_high_dip),
         cmocka_unit_test(debias_guard_refuses_bad_corrections),
         cmocka_unit_test(step_moves_the_dip_block_linearly),
+        cmocka_unit_test(refusal_known_only_when_certain),
         cmocka_unit_test(calm_turn_steps_straight_and_restarts),
         cmocka_unit_test(refused_correction_keeps_the_plain_solution),
         cmocka_unit_test(debias_converges_under_rounding),

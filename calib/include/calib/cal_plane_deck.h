@@ -219,6 +219,7 @@ struct cal_plane_deck_problem {
                               * weights still to be taken, 1: fixed) */
     float debias_step0;      /* the DEBIAS run's first step (largest |δ|): its convergence
                               * is judged against it */
+    float debias_step_last, debias_step_prev;   /* its last two steps (largest |δ|) */
     float horiz_ut;          /* the 2-D start's horizontal field */
     int step_decided;        /* 1 once the first triangle said how steps are taken: */
     int along_path;          /* 1: cal_plane_deck_step_apply, 0: straight (hz not
@@ -330,6 +331,13 @@ void cal_plane_deck_heading_gradient(const struct cal_plane_deck_problem *p, con
  * the data leave flat, and the hold decision would be made far from the start. */
 void cal_plane_deck_step_apply(const struct cal_plane_deck_problem *p, const float *theta, const float *delta,
                                float *out);
+
+/* 1 when a DEBIAS run's correction (W, h as in cal_plane_deck_debias_ok) is already too
+ * large for the guard by more than its remaining steps can change it: its last two steps
+ * (largest |δ| of θ, units of θ; s: the unit of h in θ) contract by ρ ≤ ½, so each term
+ * moves at most last·ρ/(1 − ρ) more; twice that is allowed for. */
+int cal_plane_deck_refusal_known(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr,
+                                 float field_ut, float s, float last_step, float prev_step);
 
 /* The guard of the noise-bias correction (above): 1 when the corrected W, h (carrier frame,
  * µT) may replace the plain least-squares ones: the correction run converged, it is small
