@@ -221,9 +221,10 @@ struct cal_plane_deck_problem {
                               * is judged against it */
     float debias_step_last, debias_step_prev;   /* its last two steps (largest |δ|) */
     float horiz_ut;          /* the 2-D start's horizontal field */
+    float tilt_max_deg;      /* the turn's largest tilt */
     int step_decided;        /* 1 once the first triangle said how steps are taken: */
-    int along_path;          /* 1: cal_plane_deck_step_apply, 0: straight (hz not
-                              * determined at the start, the turn barely tilts) */
+    int along_path;          /* 1: cal_plane_deck_step_apply, 0: straight (a turn
+                              * under CAL_DECK_PATH_MIN_TILT_DEG, or hz not determined) */
 };
 
 enum cal_deck_phase {
@@ -238,6 +239,13 @@ enum cal_deck_phase {
     CAL_DECK_PHASE_PREDICT,         /* test attitudes of the heading figure */
     CAL_DECK_PHASE_PREDICTED,       /* io to be written */
 };
+
+/* The runs step along the path (cal_plane_deck_step_apply) only on a turn that tilts
+ * this much and whose first triangle determines hz. A calmer deck (the calm-deck tables'
+ * ±1.5–2.5°) holds hz or W33 after its free run, and there the path follows the valley
+ * the data leave flat (W33 1 → 0.26 in one free run): the hold decision, made at the free
+ * solution, then changed, and one turn measured 4.6° against 0.03°. */
+#define CAL_DECK_PATH_MIN_TILT_DEG 5.0f
 
 /* Test attitudes of the reported figure: 12 headings at level, at +tilt roll, +tilt pitch. */
 #define CAL_DECK_PREDICT_ATTITUDES 36
@@ -326,9 +334,8 @@ void cal_plane_deck_heading_gradient(const struct cal_plane_deck_problem *p, con
  * cal_plane_deck_heading_gradient): W + δW, and h moved so that W·(c − h) moves linearly
  * along the step for any c, h₁ = h + W₁⁻¹·W·δh; the dip block (linear in W and W·(c − h))
  * is then linear along the step. A singular W₁, or an h term held by its prior (whose row
- * is linear in θ), takes the straight step. The runs take the path only when the first
- * triangle determines hz: on a turn that barely tilts the path follows the W33–hz valley
- * the data leave flat, and the hold decision would be made far from the start. */
+ * is linear in θ), takes the straight step. The runs take the path only on turns that
+ * tilt (CAL_DECK_PATH_MIN_TILT_DEG) and whose first triangle determines hz. */
 void cal_plane_deck_step_apply(const struct cal_plane_deck_problem *p, const float *theta, const float *delta,
                                float *out);
 
