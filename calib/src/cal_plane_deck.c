@@ -540,9 +540,7 @@ static int start(struct cal_plane_deck_work *w)
     p->rot_w = 1.0f / PRIOR_SIGMA_ROT;
     memcpy(w->weak_w, p->prior_w, sizeof w->weak_w);
     w->field_start_ut = p->field_ut;
-    memcpy(w->t_default_start, w->t, sizeof w->t_default_start);
     w->dip_start = dip_rows_start(p, w->t, &w->turn, horiz0);
-    memcpy(w->t_start, w->t, sizeof w->t_start);
     w->it = 0;
     w->half = 0;
     return 1;
@@ -916,18 +914,19 @@ static int hold_decision(struct cal_plane_deck_work *w)
             hold = 1;
         }
     }
-    if (hold) {
-        /* The held run starts where the free one did, not where it went: a free run on a
-         * deck that barely tilts wanders along the valley of the terms it cannot
-         * determine (W33 against hz), and the terms it does determine go with them. The
-         * dip-rows start goes with its W33 and hz: when either is held, the default start
-         * and its F (which match the held values). */
-        if (w->dip_start && (p->prior_w[T_HZ] >= HOLD_WEIGHT || p->prior_w[T_W33] >= HOLD_WEIGHT)) {
-            memcpy(t, w->t_default_start, sizeof w->t_default_start);
-            p->field_ut = w->field_start_ut;
-        } else {
-            memcpy(t, w->t_start, sizeof w->t_start);
+    if (w->dip_start && (p->prior_w[T_HZ] >= HOLD_WEIGHT || p->prior_w[T_W33] >= HOLD_WEIGHT)) {
+        /* The old start's F, which matches the held values as it did before the dip-rows
+         * start; W (its scale set by F) goes with it, so the free terms stay where the free
+         * run put them. Defensive: no turn of 580 simulated ones and of a 90-turn sweep of
+         * roll, dip and noise took this path. */
+        const float k = w->field_start_ut / p->field_ut;
+        for (int i = T_W11; i <= T_W33; i++) {
+            t[i] *= k;
         }
+        p->field_ut = w->field_start_ut;
+    }
+    if (hold) {
+        /* From the prior again for the held terms (the free solve may have wandered). */
         for (int k = 0; k < NP; k++) {
             if (p->prior_w[k] >= HOLD_WEIGHT) {
                 t[k] = p->prior[k];

@@ -792,11 +792,9 @@ static void step_moves_the_dip_block_linearly(void **state)
     assert_true(least_straight > 3e-3);
 }
 
-/* How the runs step, and where a held run starts. A calm turn (±2°/±1°: hz not determined
- * by its first triangle) steps straight, and its held run starts from the start itself
- * (held terms at their priors), wherever the free run went; a ±10°/±6° turn, whose first
- * triangle determines hz, steps along the path. */
-static void calm_turn_steps_straight_and_restarts(void **state)
+/* How the runs step: a calm turn (±2°/±1°, under CAL_DECK_PATH_MIN_TILT_DEG) steps
+ * straight; a ±10°/±6° turn, whose first triangle determines hz, along the path. */
+static void calm_turn_steps_straight(void **state)
 {
     (void)state;
     struct synth_distortion d;
@@ -805,24 +803,11 @@ static void calm_turn_steps_straight_and_restarts(void **state)
     struct cal_result res;
     struct cal_deck_info info;
     deck_started(&turn_buf, 23.0f, &w, &res, &info);
-    float start[CAL_DECK_PARAMS];
-    memcpy(start, w.t, sizeof start);
     while (w.phase == CAL_DECK_PHASE_FIRST_RUN || w.phase == CAL_DECK_PHASE_HOLD) {
         assert_int_equal(cal_plane_deck_iterate(&w), 1);
     }
     assert_int_equal(w.p.step_decided, 1);
     assert_int_equal(w.p.along_path, 0);
-    assert_int_equal(w.phase, CAL_DECK_PHASE_SECOND_RUN);
-    int held = 0;
-    for (int k = 0; k < CAL_DECK_PARAMS; k++) {
-        if (w.p.prior_w[k] >= 1e4f) {
-            assert_float_equal(w.t[k], w.p.prior[k], 0.0f);
-            held++;
-        } else if (!(k == 1 || k == 2) || w.p.rot_w < 1e4f) {
-            assert_float_equal(w.t[k], start[k], 0.0f);   /* the free run's wandering is gone */
-        }
-    }
-    assert_true(held >= 2);   /* hz and W33 at least */
     assert_true(stages_to_end(&w) > 0);
     deck_dip_deg = 45.6;
     deck_noise_ut = 0.03;
@@ -982,7 +967,7 @@ int main(void)
         cmocka_unit_test(debias_guard_refuses_bad_corrections),
         cmocka_unit_test(step_moves_the_dip_block_linearly),
         cmocka_unit_test(refusal_known_only_when_certain),
-        cmocka_unit_test(calm_turn_steps_straight_and_restarts),
+        cmocka_unit_test(calm_turn_steps_straight),
         cmocka_unit_test(refused_correction_keeps_the_plain_solution),
         cmocka_unit_test(debias_converges_under_rounding),
         cmocka_unit_test(heading_gradient_matches_differences),

@@ -282,17 +282,10 @@ struct cal_plane_deck_work {
      * rejected correction when not), and the largest heading shift between it and θ over
      * the test attitudes (deg). */
     float shift_max_deg;
-    union {
-        float t_ref[CAL_DECK_PARAMS];   /* from the DEBIAS run on */
-        float t_start[CAL_DECK_PARAMS]; /* until the hold: θ where the free run started */
-    };
-    union {
-        float t_first[CAL_DECK_PARAMS]; /* the DEBIAS run's first step: the first-order
+    float t_ref[CAL_DECK_PARAMS];
+    float t_first[CAL_DECK_PARAMS];     /* the DEBIAS run's first step: the first-order
                                          * correction, the shift's alternative when the run
                                          * went far off (info->bias_unknown: that too) */
-        float t_default_start[CAL_DECK_PARAMS];   /* until the hold: the start before the
-                                                   * dip rows' (hz from the roll, W33 = 1) */
-    };
     /* hz held without an expected field: its assumed error (θ's units; 0: not held so)
      * and the largest heading error it leaves over the test attitudes (deg). */
     float hz_assumed_sigma, hz_assumed_max_deg;
