@@ -954,14 +954,14 @@ static void debias_begin(struct cal_plane_deck_work *w)
     w->phase = CAL_DECK_PHASE_DEBIAS;
 }
 
-/* The correction is small: W moved by at most CAL_DECK_DEBIAS_MAX_REL of its size, h by
- * that share of the field. */
+/* A correction's size against the plain solution. */
 struct correction_size {
     float dw2, ww2, dh2;   /* |ΔW|², |W_plain|² (Frobenius), |Δh|² (µT²) */
 };
 
-static struct correction_size correction_size(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr,
-                                              vec3f_t h_corr)
+/* noinline: three callers share one copy (128 B of flash). */
+__attribute__((noinline)) static struct correction_size
+correction_size(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr)
 {
     struct correction_size c = {0.0f, 0.0f, 0.0f};
     for (int i = 0; i < 3; i++) {
@@ -976,6 +976,8 @@ static struct correction_size correction_size(const mat3f_t *w_plain, vec3f_t h_
     return c;
 }
 
+/* The correction is small: W moved by at most CAL_DECK_DEBIAS_MAX_REL of its size, h by
+ * that share of the field. */
 static int correction_small(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr,
                             float field_ut)
 {
@@ -1015,13 +1017,17 @@ int cal_plane_deck_debias_ok(const mat3f_t *w_plain, vec3f_t h_plain, const mat3
 
 /* The DEBIAS run at θ, against the plain solution in t_ref: the guard's answer known
  * (cal_plane_deck_refusal_known) ends the run; a refused correction only widens the
- * figure (shift_max_deg), and it has moved by little. Only when the first-order
- * correction (t_first) was within twice the guard's limit: a run that starts far off may
- * contract for a step and still go further (a calm deck's, 12.7 then 3.4 of θ), and
- * then it refuses the turn (debias_guard); ending it would hide that. */
+ * figure (shift_max_deg), and it has moved by little. Only on the turns that step along
+ * the path, and when the first-order correction (t_first) was within twice the guard's
+ * limit: a run that starts far off may contract for a step and still go further (a calm
+ * deck's, 12.7 then 3.4 of θ), and then it refuses the turn (debias_guard); ending it
+ * would hide that. */
 static int debias_refusal_known(const struct cal_plane_deck_work *w)
 {
     const struct cal_plane_deck_problem *p = &w->p;
+    if (!p->along_path) {
+        return 0;
+    }
     mat3f_t w0, w1;
     vec3f_t h0, h1;
     unpack(p, w->t_ref, &w0, &h0);

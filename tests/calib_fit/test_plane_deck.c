@@ -764,7 +764,8 @@ static void step_moves_the_dip_block_linearly(void **state)
         float t[CAL_DECK_PARAMS], d[CAL_DECK_PARAMS];
         for (int k = 0; k < CAL_DECK_PARAMS; k++) {
             const int diag = (k == 0 || k == 3 || k == 8);
-            t[k] = (float)((k >= 9) ? 0.5 * unit_rand(&rng) : (diag ? 1.0 + 0.2 * unit_rand(&rng) : 0.1 * unit_rand(&rng)));
+            const double r = unit_rand(&rng);
+            t[k] = (float)((k >= 9) ? 0.5 * r : (diag ? 1.0 + 0.2 * r : 0.1 * r));
             d[k] = (float)((k >= 9) ? 0.5 * unit_rand(&rng) : 0.2 * unit_rand(&rng));
         }
         static const float lam[3] = {0.25f, 0.5f, 1.0f};
@@ -864,8 +865,9 @@ static void refusal_known_only_when_certain(void **state)
                     wr.m[i][j] += (float)(rest * unit_rand(&rng));
                 }
             }
-            const vec3f_t hr = vec3f(h1.x + (float)(s * rest * unit_rand(&rng)), h1.y + (float)(s * rest * unit_rand(&rng)),
-                                     h1.z + (float)(s * rest * unit_rand(&rng)));
+            const float hx = h1.x + (float)(s * rest * unit_rand(&rng));
+            const float hy = h1.y + (float)(s * rest * unit_rand(&rng));
+            const vec3f_t hr = vec3f(hx, hy, h1.z + (float)(s * rest * unit_rand(&rng)));
             assert_int_equal(cal_plane_deck_debias_ok(&w0, h0, &wr, hr, field, 1), 0);
             checked++;
         }

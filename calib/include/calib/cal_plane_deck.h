@@ -222,7 +222,7 @@ struct cal_plane_deck_problem {
     float debias_step_last, debias_step_prev;   /* its last two steps (largest |δ|) */
     float horiz_ut;          /* the 2-D start's horizontal field */
     float tilt_max_deg;      /* the turn's largest tilt */
-    int step_decided;        /* 1 once the first triangle said how steps are taken: */
+    int step_decided;        /* 1 once the first triangle has set along_path */
     int along_path;          /* 1: cal_plane_deck_step_apply, 0: straight (a turn
                               * under CAL_DECK_PATH_MIN_TILT_DEG, or hz not determined) */
 };
