@@ -816,6 +816,7 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
     if (!p->step_decided) {
         /* hz is θ's last term: its standard error is 1/|R(hz, hz)| (the weak prior's
          * share in it is small where hz is determined). */
+        _Static_assert(T_HZ == NP - 1, "hz is the last parameter: R⁻¹'s last row is e/R(hz, hz)");
         const float d = tri[linalg_tri_index(NCOL, T_HZ, T_HZ)];
         p->along_path = p->tilt_max_deg >= CAL_DECK_PATH_MIN_TILT_DEG && determined(1.0f / fabsf(d), p->s, p->horiz_ut);
         p->step_decided = 1;
@@ -1103,7 +1104,7 @@ static int run_continue(struct cal_plane_deck_work *w, int more)
     if (debias && w->it == 1) {
         memcpy(w->t_first, w->t, sizeof w->t_first);   /* θ + C·v: the first-order correction */
     }
-    if (more > 0 && debias && debias_refusal_known(w)) {
+    if (more > 0 && debias && w->it < GN_ITER && debias_refusal_known(w)) {   /* not a run out of iterations */
         more = 0;
     }
     if (more > 0 && w->it < GN_ITER) {

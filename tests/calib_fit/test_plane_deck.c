@@ -791,6 +791,25 @@ static void step_moves_the_dip_block_linearly(void **state)
            worst_apply, least_straight);
     assert_true(worst_apply < 2e-5);
     assert_true(least_straight > 3e-3);
+    /* The straight step when an h term is held (its prior row is linear in θ) and when the
+     * stepped W is singular. */
+    float t[CAL_DECK_PARAMS] = {1.0f, 0.02f, 0.02f, 0.95f, 0.01f, -0.01f, 0.02f, 0.01f, 0.9f, 0.2f, -0.1f, 0.3f};
+    float d[CAL_DECK_PARAMS] = {0.05f, 0.0f, 0.0f, -0.03f, 0.0f, 0.0f, 0.0f, 0.0f, -0.1f, 0.05f, 0.02f, -0.04f};
+    float out[CAL_DECK_PARAMS];
+    cal_plane_deck_step_apply(&p, t, d, out);
+    assert_true(fabsf(out[11] - (t[11] + d[11])) > 1e-3f);   /* the path moves hz otherwise */
+    p.prior_w[11] = 1e4f;
+    cal_plane_deck_step_apply(&p, t, d, out);
+    for (int k = 0; k < CAL_DECK_PARAMS; k++) {
+        assert_float_equal(out[k], t[k] + d[k], 0.0f);
+    }
+    p.prior_w[11] = 0.0f;
+    d[8] = -t[8];   /* W33 → 0 with W31 = W32 = 0: W₁ singular */
+    t[6] = t[7] = 0.0f;
+    cal_plane_deck_step_apply(&p, t, d, out);
+    for (int k = 0; k < CAL_DECK_PARAMS; k++) {
+        assert_float_equal(out[k], t[k] + d[k], 0.0f);
+    }
 }
 
 /* How the runs step: a calm turn (±2°/±1°, under CAL_DECK_PATH_MIN_TILT_DEG) steps
@@ -822,12 +841,12 @@ static void calm_turn_steps_straight(void **state)
     assert_int_equal(w.p.along_path, 1);
 }
 
-/* A DEBIAS run is ended early only when the guard's refusal is certain
- * (cal_plane_deck_refusal_known): for random corrections near the guard's limit and
+/* A DEBIAS run is ended early only when the guard's refusal is known for a run that
+ * goes on contracting (cal_plane_deck_refusal_known): for random corrections near the guard's limit and
  * contractions ρ ≤ 0.6, every θ the rest of a geometric run can reach (each term at most
  * last·ρ/(1 − ρ) away) is refused by cal_plane_deck_debias_ok whenever the refusal was
  * called known; corrections known both ways occur; ρ > ½ is never known. */
-static void refusal_known_only_when_certain(void **state)
+static void refusal_known_only_when_contracting(void **state)
 {
     (void)state;
     const mat3f_t w0 = {{{0.92f, 0.02f, -0.01f}, {0.02f, 1.04f, 0.01f}, {-0.01f, 0.01f, 0.75f}}};
@@ -968,7 +987,7 @@ int main(void)
         cmocka_unit_test(noise_bias_removed_at_high_dip),
         cmocka_unit_test(debias_guard_refuses_bad_corrections),
         cmocka_unit_test(step_moves_the_dip_block_linearly),
-        cmocka_unit_test(refusal_known_only_when_certain),
+        cmocka_unit_test(refusal_known_only_when_contracting),
         cmocka_unit_test(calm_turn_steps_straight),
         cmocka_unit_test(refused_correction_keeps_the_plain_solution),
         cmocka_unit_test(debias_converges_under_rounding),

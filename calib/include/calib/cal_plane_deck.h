@@ -220,8 +220,8 @@ struct cal_plane_deck_problem {
     float debias_step0;      /* the DEBIAS run's first step (largest |δ|): its convergence
                               * is judged against it */
     float debias_step_last, debias_step_prev;   /* its last two steps (largest |δ|) */
-    float horiz_ut;          /* the 2-D start's horizontal field */
-    float tilt_max_deg;      /* the turn's largest tilt */
+    float horiz_ut;          /* the 2-D start's horizontal field (w's, for the steps) */
+    float tilt_max_deg;      /* the turn's largest tilt (w's, for the steps) */
     int step_decided;        /* 1 once the first triangle has set along_path */
     int along_path;          /* 1: cal_plane_deck_step_apply, 0: straight (a turn
                               * under CAL_DECK_PATH_MIN_TILT_DEG, or hz not determined) */
@@ -241,11 +241,11 @@ enum cal_deck_phase {
 };
 
 /* The runs step along the path (cal_plane_deck_step_apply) only on a turn that tilts
- * this much and whose first triangle determines hz. A calmer deck (the calm-deck tables'
- * ±1.5–2.5°) holds hz or W33 after its free run, and there the path follows the valley
- * the data leave flat (W33 1 → 0.26 in one free run): the hold decision, made at the free
- * solution, then changed, and one turn measured 4.6° against 0.03°. */
-#define CAL_DECK_PATH_MIN_TILT_DEG 5.0f
+ * this much and whose first triangle determines hz: on a calmer deck the path follows
+ * the W33–hz valley the data leave flat, and the hold decision, made where the free run
+ * ends, changes (docs/benchmarks.md, round nine). Between the calm tables' ±4° (4.5° at
+ * most) and the ±5° replay (5.0°), away from both. */
+#define CAL_DECK_PATH_MIN_TILT_DEG 6.0f
 
 /* Test attitudes of the reported figure: 12 headings at level, at +tilt roll, +tilt pitch. */
 #define CAL_DECK_PREDICT_ATTITUDES 36
@@ -333,9 +333,11 @@ void cal_plane_deck_step_apply(const struct cal_plane_deck_problem *p, const flo
                                float *out);
 
 /* 1 when a DEBIAS run's correction (W, h as in cal_plane_deck_debias_ok) is already too
- * large for the guard by more than its remaining steps can change it: its last two steps
- * (largest |δ| of θ, units of θ; s: the unit of h in θ) contract by ρ ≤ ½, so each term
- * moves at most last·ρ/(1 − ρ) more; twice that is allowed for. */
+ * large for the guard by more than its remaining steps can change it, if the run goes on
+ * contracting as its last two steps did (largest |δ| of θ, units of θ; s: the unit of h
+ * in θ): by ρ ≤ ½, each term moves at most last·ρ/(1 − ρ) more. Twice that is allowed
+ * for: for a contraction that is not quite geometric, and for h's step being W₁⁻¹·W·δh
+ * rather than δh (a second-order difference). */
 int cal_plane_deck_refusal_known(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr,
                                  float field_ut, float s, float last_step, float prev_step);
 
