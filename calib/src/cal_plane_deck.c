@@ -518,8 +518,7 @@ static int start(struct cal_plane_deck_work *w)
     const float vz = turn_vertical_ut(&w->turn, h_start_carrier_ut);
     w->horiz0 = horiz0;
     struct cal_plane_deck_problem *p = &w->p;
-    p->horiz_ut = horiz0;
-    p->tilt_max_deg = w->tilt_max_deg;
+    p->along_path = w->tilt_max_deg >= CAL_DECK_PATH_MIN_TILT_DEG;
     p->field_ut = sqrtf(horiz0 * horiz0 + vz * vz);
     p->s = p->mag->scale_ut;
     if (!(p->field_ut > 1.0f) || !isfinite(p->field_ut)) {
@@ -812,14 +811,6 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
             return -1;
         }
         big = fmaxf(big, fabsf(delta[i]));
-    }
-    if (!p->step_decided) {
-        /* hz is θ's last term: its standard error is 1/|R(hz, hz)| (the weak prior's
-         * share in it is small where hz is determined). */
-        _Static_assert(T_HZ == NP - 1, "hz is the last parameter: R⁻¹'s last row is e/R(hz, hz)");
-        const float d = tri[linalg_tri_index(NCOL, T_HZ, T_HZ)];
-        p->along_path = p->tilt_max_deg >= CAL_DECK_PATH_MIN_TILT_DEG && determined(1.0f / fabsf(d), p->s, p->horiz_ut);
-        p->step_decided = 1;
     }
     int halved = 0;
     if (!p->debias) {

@@ -19,6 +19,7 @@
 #include "calib/cal_plane_predict.h"
 #include "calib/cal_rotation_acc.h"
 #include "calib/ellipsoid_fit.h"
+#include "calib/linalg.h"
 #include "calib/onsite_correction.h"
 #include "synth.h"
 
@@ -813,7 +814,7 @@ static void step_moves_the_dip_block_linearly(void **state)
 }
 
 /* How the runs step: a calm turn (±2°/±1°, under CAL_DECK_PATH_MIN_TILT_DEG) steps
- * straight; a ±10°/±6° turn, whose first triangle determines hz, along the path. */
+ * straight; a ±10°/±6° turn along the path. */
 static void calm_turn_steps_straight(void **state)
 {
     (void)state;
@@ -826,7 +827,6 @@ static void calm_turn_steps_straight(void **state)
     while (w.phase == CAL_DECK_PHASE_FIRST_RUN || w.phase == CAL_DECK_PHASE_HOLD) {
         assert_int_equal(cal_plane_deck_iterate(&w), 1);
     }
-    assert_int_equal(w.p.step_decided, 1);
     assert_int_equal(w.p.along_path, 0);
     assert_true(stages_to_end(&w) > 0);
     deck_dip_deg = 45.6;
@@ -835,9 +835,6 @@ static void calm_turn_steps_straight(void **state)
     deck_distortion(&d, 0.0);
     deck_turn(&d, 10.0, 6.0, 0.0, 41, &turn_buf);
     deck_started(&turn_buf, 5.0f, &w, &res, &info);
-    assert_int_equal(cal_plane_deck_iterate(&w), 1);   /* the magnitude rows */
-    assert_int_equal(cal_plane_deck_iterate(&w), 1);   /* the rest and the first step */
-    assert_int_equal(w.p.step_decided, 1);
     assert_int_equal(w.p.along_path, 1);
 }
 
@@ -898,6 +895,49 @@ static void refusal_known_only_when_contracting(void **state)
     assert_int_equal(cal_plane_deck_refusal_known(&w0, h0, &w0, vec3f(h0.x, h0.y, h0.z + 5.0f), field, s, 1e-6f,
                                                   0.05f),
                      0);
+}
+
+/* The path step on noisy, tilted turns (±10°/±6°, dip 70°, 0.2 µT: the noise bias puts
+ * the free solution far from the 2-D start along W33 against hz): the straight step's
+ * solutions, in fewer stages (measured 106 against 140 over the six seeds). */
+static void path_step_saves_stages(void **state)
+{
+    (void)state;
+    struct synth_distortion d;
+    deck_dip_deg = 70.0;
+    deck_noise_ut = 0.2;
+    deck_distortion(&d, 0.0);
+    static struct cal_plane_deck_work w, w_straight;
+    int stages_path = 0, stages_straight = 0, turns = 0;
+    double worst_dh = 0.0;
+    for (unsigned long long seed = 41; seed < 47; seed++) {
+        deck_turn(&d, 10.0, 6.0, 0.0, seed, &turn_buf);
+        struct cal_result res, res_straight;
+        struct cal_deck_info info, info_straight;
+        deck_started(&turn_buf, 5.0f, &w, &res, &info);
+        deck_started(&turn_buf, 5.0f, &w_straight, &res_straight, &info_straight);
+        w_straight.p.along_path = 0;   /* straight */
+        const int a = stages_to_end(&w), b = stages_to_end(&w_straight);
+        assert_true(a > 0 && b > 0);
+        assert_int_equal(w.p.along_path, 1);
+        turns++;
+        stages_path += a;
+        stages_straight += b;
+        const vec3f_t dh = vec3f_sub(res.hard_iron_ut, res_straight.hard_iron_ut);
+        worst_dh = fmax(worst_dh, sqrt((double)vec3f_dot(dh, dh)));
+        const double err = max_error_deg(&d, &res.params, 10.0);
+        const double err_straight = max_error_deg(&d, &res_straight.params, 10.0);
+        printf("seed %llu: stages %d along the path, %d straight; max error %.3f / %.3f\n", seed, a, b, err,
+               err_straight);
+        assert_true(fabs(err - err_straight) < 0.01);
+    }
+    deck_dip_deg = 45.6;
+    deck_noise_ut = 0.03;
+    printf("%d turns: stages %d along the path, %d straight; hard iron apart %.4f uT at most\n", turns, stages_path,
+           stages_straight, worst_dh);
+    assert_int_equal(turns, 6);
+    assert_true(stages_path * 10 < stages_straight * 9);
+    assert_true(worst_dh < 0.05);
 }
 
 /* 3×3 inverse by the adjugate (double). */
@@ -989,6 +1029,7 @@ int main(void)
         cmocka_unit_test(step_moves_the_dip_block_linearly),
         cmocka_unit_test(refusal_known_only_when_contracting),
         cmocka_unit_test(calm_turn_steps_straight),
+        cmocka_unit_test(path_step_saves_stages),
         cmocka_unit_test(refused_correction_keeps_the_plain_solution),
         cmocka_unit_test(debias_converges_under_rounding),
         cmocka_unit_test(heading_gradient_matches_differences),

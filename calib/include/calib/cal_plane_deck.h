@@ -220,11 +220,8 @@ struct cal_plane_deck_problem {
     float debias_step0;      /* the DEBIAS run's first step (largest |δ|): its convergence
                               * is judged against it */
     float debias_step_last, debias_step_prev;   /* its last two steps (largest |δ|) */
-    float horiz_ut;          /* the 2-D start's horizontal field (w's, for the steps) */
-    float tilt_max_deg;      /* the turn's largest tilt (w's, for the steps) */
-    int step_decided;        /* 1 once the first triangle has set along_path */
-    int along_path;          /* 1: cal_plane_deck_step_apply, 0: straight (a turn
-                              * under CAL_DECK_PATH_MIN_TILT_DEG, or hz not determined) */
+    int along_path;          /* 1: the runs step by cal_plane_deck_step_apply, 0: straight
+                              * (a turn under CAL_DECK_PATH_MIN_TILT_DEG) */
 };
 
 enum cal_deck_phase {
@@ -241,10 +238,10 @@ enum cal_deck_phase {
 };
 
 /* The runs step along the path (cal_plane_deck_step_apply) only on a turn that tilts
- * this much and whose first triangle determines hz: on a calmer deck the path follows
- * the W33–hz valley the data leave flat, and the hold decision, made where the free run
- * ends, changes (docs/benchmarks.md, round nine). Between the calm tables' ±4° (4.5° at
- * most) and the ±5° replay (5.0°), away from both. */
+ * this much: on a calmer deck the path follows the W33–hz valley the data leave flat, and
+ * the hold decision, made where the free run ends, changes (docs/benchmarks.md, round
+ * nine). Between the calm tables' ±4° (4.5° at most) and the ±5° replay (5.0°), away
+ * from both. */
 #define CAL_DECK_PATH_MIN_TILT_DEG 6.0f
 
 /* Test attitudes of the reported figure: 12 headings at level, at +tilt roll, +tilt pitch. */
@@ -328,7 +325,7 @@ void cal_plane_deck_heading_gradient(const struct cal_plane_deck_problem *p, con
  * along the step for any c, h₁ = h + W₁⁻¹·W·δh; the dip block (linear in W and W·(c − h))
  * is then linear along the step. A singular W₁, or an h term held by its prior (whose row
  * is linear in θ), takes the straight step. The runs take the path only on turns that
- * tilt (CAL_DECK_PATH_MIN_TILT_DEG) and whose first triangle determines hz. */
+ * tilt (CAL_DECK_PATH_MIN_TILT_DEG). */
 void cal_plane_deck_step_apply(const struct cal_plane_deck_problem *p, const float *theta, const float *delta,
                                float *out);
 
