@@ -734,6 +734,9 @@ void cal_plane_deck_step_apply(const struct cal_plane_deck_problem *p, const flo
     for (int k = 0; k < NP; k++) {
         out[k] = t[k] + delta[k];
     }
+    if (!p->along_path) {
+        return;   /* a turn that barely tilts */
+    }
     if (p->prior_w[T_HX] >= HOLD_WEIGHT || p->prior_w[T_HY] >= HOLD_WEIGHT || p->prior_w[T_HZ] >= HOLD_WEIGHT) {
         return;   /* a held h term: its prior row is linear in the straight step */
     }
@@ -744,22 +747,12 @@ void cal_plane_deck_step_apply(const struct cal_plane_deck_problem *p, const flo
     if (!mat3f_inverse(&w1, &w1_inv, 1e-6f)) {
         return;
     }
-    const vec3f_t w_dh = mat3f_mul_vec(&w0, vec3f(delta[T_HX], delta[T_HY], delta[T_HZ]));
-    const vec3f_t dh = mat3f_mul_vec(&w1_inv, w_dh);
-    out[T_HX] = t[T_HX] + dh.x;
-    out[T_HY] = t[T_HY] + dh.y;
-    out[T_HZ] = t[T_HZ] + dh.z;
-}
-
-static void take_step(const struct cal_plane_deck_problem *p, const float *t, const float *delta, float *out)
-{
-    if (p->along_path) {
-        cal_plane_deck_step_apply(p, t, delta, out);
-        return;
-    }
-    for (int k = 0; k < NP; k++) {
-        out[k] = t[k] + delta[k];
-    }
+    /* θ's h terms are carrier-frame hard iron in units of s. */
+    const vec3f_t w_dh_carrier = mat3f_mul_vec(&w0, vec3f(delta[T_HX], delta[T_HY], delta[T_HZ]));
+    const vec3f_t dh_carrier = mat3f_mul_vec(&w1_inv, w_dh_carrier);
+    out[T_HX] = t[T_HX] + dh_carrier.x;
+    out[T_HY] = t[T_HY] + dh_carrier.y;
+    out[T_HZ] = t[T_HZ] + dh_carrier.z;
 }
 
 /* One Gauss–Newton iteration with the current priors (the loop body of the one-go run),
@@ -823,7 +816,7 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
             before += r * r;
         }
         for (int n = 0; n < GN_HALVINGS; n++) {
-            take_step(p, t, delta, trial);
+            cal_plane_deck_step_apply(p, t, delta, trial);
             if (weighted_cost(p, trial) <= before + fmaxf(COST_SLACK, COST_SLACK_REL * before)) {
                 break;
             }
@@ -834,7 +827,7 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
         }
     }
     float next[NP];
-    take_step(p, t, delta, next);
+    cal_plane_deck_step_apply(p, t, delta, next);
     memcpy(t, next, sizeof next);
     if (p->debias) {
         if (!(p->debias_step0 > 0.0f)) {
@@ -859,7 +852,7 @@ static int gauss_newton_step(struct cal_plane_deck_problem *p, float *t, const f
         converged = q_sigma * q_sigma < STEP_SIGMA * fmaxf(sqrtf(step_sq), q_sigma);
         if (converged) {
             tri_back_substitute(tri, q);   /* and that step is taken */
-            take_step(p, t, q, next);
+            cal_plane_deck_step_apply(p, t, q, next);
             memcpy(t, next, sizeof next);
         }
     }
@@ -968,14 +961,18 @@ correction_size(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, 
     return c;
 }
 
-/* The correction is small: W moved by at most CAL_DECK_DEBIAS_MAX_REL of its size, h by
- * that share of the field. */
+/* W moved by at most rel of its size, h by that share of the field. */
+static int correction_within(const struct correction_size *c, float rel, float field_ut)
+{
+    const float lim = rel * rel;
+    return c->dw2 <= lim * c->ww2 && c->dh2 <= lim * field_ut * field_ut;
+}
+
 static int correction_small(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr,
                             float field_ut)
 {
     const struct correction_size c = correction_size(w_plain, h_plain, w_corr, h_corr);
-    const float lim = CAL_DECK_DEBIAS_MAX_REL * CAL_DECK_DEBIAS_MAX_REL;
-    return c.dw2 <= lim * c.ww2 && c.dh2 <= lim * field_ut * field_ut;
+    return correction_within(&c, CAL_DECK_DEBIAS_MAX_REL, field_ut);   /* the guard's limit */
 }
 
 int cal_plane_deck_refusal_known(const mat3f_t *w_plain, vec3f_t h_plain, const mat3f_t *w_corr, vec3f_t h_corr,
@@ -1025,8 +1022,7 @@ static int debias_refusal_known(const struct cal_plane_deck_work *w)
     unpack(p, w->t_ref, &w0, &h0);
     unpack(p, w->t_first, &w1, &h1);
     const struct correction_size first = correction_size(&w0, h0, &w1, h1);
-    const float lim2 = 4.0f * CAL_DECK_DEBIAS_MAX_REL * CAL_DECK_DEBIAS_MAX_REL;
-    if (!(first.dw2 <= lim2 * first.ww2 && first.dh2 <= lim2 * p->field_ut * p->field_ut)) {
+    if (!correction_within(&first, 2.0f * CAL_DECK_DEBIAS_MAX_REL, p->field_ut)) {
         return 0;
     }
     unpack(p, w->t, &w1, &h1);

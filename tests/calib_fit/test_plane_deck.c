@@ -759,6 +759,7 @@ static void step_moves_the_dip_block_linearly(void **state)
     struct cal_plane_deck_problem p;
     memset(&p, 0, sizeof p);
     p.s = 40.0f;
+    p.along_path = 1;
     unsigned long long rng = 7;
     double worst_apply = 0.0, least_straight = 1.0;
     for (int trial = 0; trial < 200; trial++) {
@@ -792,8 +793,8 @@ static void step_moves_the_dip_block_linearly(void **state)
            worst_apply, least_straight);
     assert_true(worst_apply < 2e-5);
     assert_true(least_straight > 3e-3);
-    /* The straight step when an h term is held (its prior row is linear in θ) and when the
-     * stepped W is singular. */
+    /* The straight step when an h term is held (its prior row is linear in θ), on a turn
+     * that does not take the path, and when the stepped W is singular. */
     float t[CAL_DECK_PARAMS] = {1.0f, 0.02f, 0.02f, 0.95f, 0.01f, -0.01f, 0.02f, 0.01f, 0.9f, 0.2f, -0.1f, 0.3f};
     float d[CAL_DECK_PARAMS] = {0.05f, 0.0f, 0.0f, -0.03f, 0.0f, 0.0f, 0.0f, 0.0f, -0.1f, 0.05f, 0.02f, -0.04f};
     float out[CAL_DECK_PARAMS];
@@ -805,6 +806,12 @@ static void step_moves_the_dip_block_linearly(void **state)
         assert_float_equal(out[k], t[k] + d[k], 0.0f);
     }
     p.prior_w[11] = 0.0f;
+    p.along_path = 0;   /* a calm turn's */
+    cal_plane_deck_step_apply(&p, t, d, out);
+    for (int k = 0; k < CAL_DECK_PARAMS; k++) {
+        assert_float_equal(out[k], t[k] + d[k], 0.0f);
+    }
+    p.along_path = 1;
     d[8] = -t[8];   /* W33 → 0 with W31 = W32 = 0: W₁ singular */
     t[6] = t[7] = 0.0f;
     cal_plane_deck_step_apply(&p, t, d, out);

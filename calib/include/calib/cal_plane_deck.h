@@ -220,8 +220,8 @@ struct cal_plane_deck_problem {
     float debias_step0;      /* the DEBIAS run's first step (largest |δ|): its convergence
                               * is judged against it */
     float debias_step_last, debias_step_prev;   /* its last two steps (largest |δ|) */
-    int along_path;          /* 1: the runs step by cal_plane_deck_step_apply, 0: straight
-                              * (a turn under CAL_DECK_PATH_MIN_TILT_DEG) */
+    int along_path;          /* 1: cal_plane_deck_step_apply steps along the path, 0:
+                              * straight (a turn under CAL_DECK_PATH_MIN_TILT_DEG) */
 };
 
 enum cal_deck_phase {
@@ -323,9 +323,9 @@ void cal_plane_deck_heading_gradient(const struct cal_plane_deck_problem *p, con
 /* θ + δ along the path the Gauss–Newton runs take (θ, δ as in
  * cal_plane_deck_heading_gradient): W + δW, and h moved so that W·(c − h) moves linearly
  * along the step for any c, h₁ = h + W₁⁻¹·W·δh; the dip block (linear in W and W·(c − h))
- * is then linear along the step. A singular W₁, or an h term held by its prior (whose row
- * is linear in θ), takes the straight step. The runs take the path only on turns that
- * tilt (CAL_DECK_PATH_MIN_TILT_DEG). */
+ * is then linear along the step. The straight step instead when p->along_path is 0 (a turn
+ * under CAL_DECK_PATH_MIN_TILT_DEG), an h term is held by its prior (whose row is linear
+ * in θ), or W₁ is singular. */
 void cal_plane_deck_step_apply(const struct cal_plane_deck_problem *p, const float *theta, const float *delta,
                                float *out);
 
